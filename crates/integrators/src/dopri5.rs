@@ -8,13 +8,14 @@
 
 use crate::dims::{Dims, all_finite};
 use crate::error::IntegrateError;
-use crate::integrator::{IntegratorSettings, StepInfo};
 use crate::ode::ManifoldOde;
 use crate::rkmk::RkmkStages;
+use crate::settings::IntegratorSettings;
 use crate::step_control::{
     ERR_PREV_MIN, FAC_MAX, FAC_MIN, Tol, accept_factor, error_norm, reject_factor, scaled_rms,
     starting_step, starting_step_guess,
 };
+use crate::step_info::StepInfo;
 use nalgebra::DVector;
 
 /// Nodes `cᵢ`.

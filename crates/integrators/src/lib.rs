@@ -22,10 +22,14 @@ mod ode;
 mod rk4;
 mod rkmk;
 mod semi_implicit_euler;
+mod settings;
 mod step_control;
+mod step_info;
 
 pub use dims::Dims;
 pub use error::IntegrateError;
-pub use integrator::{AdvanceInfo, Integrator, IntegratorSettings, StepInfo};
+pub use integrator::{AdvanceInfo, Integrator};
 pub use kind::{IntegratorKind, UnknownIntegrator};
 pub use ode::ManifoldOde;
+pub use settings::IntegratorSettings;
+pub use step_info::StepInfo;

@@ -6,9 +6,9 @@
 
 use crate::dims::{Dims, all_finite};
 use crate::error::IntegrateError;
-use crate::integrator::StepInfo;
 use crate::ode::ManifoldOde;
 use crate::rkmk::RkmkStages;
+use crate::step_info::StepInfo;
 use nalgebra::DVector;
 
 /// Nodes `cᵢ`.

@@ -11,8 +11,8 @@
 
 use crate::dims::{Dims, all_finite};
 use crate::error::IntegrateError;
-use crate::integrator::StepInfo;
 use crate::ode::ManifoldOde;
+use crate::step_info::StepInfo;
 use nalgebra::DVector;
 
 /// The semi-implicit Euler method with its preallocated buffers.
