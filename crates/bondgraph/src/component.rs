@@ -29,7 +29,8 @@ pub use section::{
 };
 
 use crate::error::EvalError;
-use crate::graph::{BlockId, BondGraph, BondId, ElementId, ElementKind, PortCausality};
+use crate::graph::{BondGraph, ElementKind, PortCausality};
+use crate::ids::{BlockId, BondId, ElementId};
 use crate::system::{System, Workspace};
 use roverdyn_multibody::Model;
 use roverdyn_system::{Component, ComponentPower, Gives, MechanismView, PortEfforts, PortUse};

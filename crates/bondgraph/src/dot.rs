@@ -13,8 +13,9 @@
 //! - Storage in derivative causality and elements in a causal conflict are drawn in red;
 //!   bonds in an algebraic loop are dashed and orange.
 
-use crate::causality::CausalReport;
-use crate::graph::{BondGraph, BondId, ElementKind, Modulus, SourceValue};
+use crate::causal_report::CausalReport;
+use crate::graph::{BondGraph, ElementKind, Modulus, SourceValue};
+use crate::ids::BondId;
 use crate::signal::SignalRef;
 use std::fmt::Write;
 

@@ -1,9 +1,11 @@
 //! Validation of a bond graph as it is built: names, bond ends, arity, orientation of the
 //! two-ports, port dimensions, parameters and signal references.
 
+use crate::block::Block;
 use crate::error::GraphError;
-use crate::graph::{Bond, BondGraph, BondId, Element, ElementKind, Modulus, SourceValue};
-use crate::signal::{Block, SignalRef};
+use crate::graph::{Bond, BondGraph, Element, ElementKind, Modulus, SourceValue};
+use crate::ids::BondId;
+use crate::signal::SignalRef;
 
 type RawBond = (Option<String>, usize, usize, usize);
 
@@ -110,8 +112,8 @@ fn check_bonds(elements: &[Element], raw: Vec<RawBond>) -> Result<Vec<Bond>, Gra
             }
             Ok(Bond {
                 name,
-                from: crate::graph::ElementId(from),
-                to: crate::graph::ElementId(to),
+                from: crate::ids::ElementId(from),
+                to: crate::ids::ElementId(to),
                 dim,
             })
         })
@@ -190,7 +192,7 @@ fn check_element(g: &BondGraph, i: usize) -> Result<(), GraphError> {
         }
         ElementKind::R(law) => law.validate(dims[0], false).map_err(fail)?,
         ElementKind::Tf(m) | ElementKind::Gy(m) => {
-            let (p1, p2) = g.two_port(crate::graph::ElementId(i));
+            let (p1, p2) = g.two_port(crate::ids::ElementId(i));
             let (n1, n2) = (g.bonds[p1.0].dim, g.bonds[p2.0].dim);
             check_modulus(g, m, n1, n2).map_err(fail)?;
         }

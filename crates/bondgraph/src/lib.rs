@@ -23,6 +23,9 @@
 //! half-arrow points at it, minus that otherwise). Power supplied by sources and ports is the
 //! power leaving them into the graph; dissipated power is reported as a positive number.
 
+pub mod block;
+pub mod builder;
+pub mod causal_report;
 pub mod causality;
 pub mod component;
 pub mod controller;
@@ -31,6 +34,7 @@ pub mod drivetrain;
 pub mod error;
 pub mod graph;
 mod graph_validate;
+pub mod ids;
 pub mod law;
 pub mod ode;
 pub mod order;
@@ -40,15 +44,15 @@ pub mod supply_limit;
 pub mod system;
 pub mod time_table;
 
-pub use causality::CausalReport;
+pub use block::Block;
+pub use builder::BondGraphBuilder;
+pub use causal_report::CausalReport;
 pub use component::{BondGraphComponent, ComponentError, Probe};
 pub use error::{EvalError, GraphError, SystemError};
-pub use graph::{
-    BlockId, Bond, BondGraph, BondGraphBuilder, BondId, Element, ElementId, ElementKind, InputId,
-    Modulus, PortCausality, SourceValue,
-};
+pub use graph::{Bond, BondGraph, Element, ElementKind, Modulus, PortCausality, SourceValue};
+pub use ids::{BlockId, BondId, ElementId, InputId};
 pub use law::{CustomLaw, Law, ScalarLaw};
 pub use ode::BondGraphOde;
-pub use signal::{Block, SignalRef};
+pub use signal::SignalRef;
 pub use system::{System, Workspace};
 pub use time_table::TimeTable;

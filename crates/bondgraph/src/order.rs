@@ -8,8 +8,9 @@
 //! node, or a node that reads itself, is an algebraic loop (Karnopp, Margolis & Rosenberg
 //! 2012, §5.3; Borutzky 2010, §5.4 on algebraic loops).
 
-use crate::causality::{AlgebraicLoop, CausalReport};
-use crate::graph::{BondGraph, BondId, ElementId, ElementKind};
+use crate::causal_report::{AlgebraicLoop, CausalReport};
+use crate::graph::{BondGraph, ElementKind};
+use crate::ids::{BondId, ElementId};
 use crate::signal::SignalRef;
 
 /// How a two-port maps its input variable `x` to its output `y`, with modulus `M`.
@@ -485,7 +486,7 @@ pub(crate) fn algebraic_loops(g: &BondGraph, c: &CausalReport) -> Vec<AlgebraicL
             let blocks = comp
                 .iter()
                 .filter_map(|v| match eqs[*v].as_ref().map(|e| e.producer) {
-                    Some(Producer::Block(k)) => Some(crate::graph::BlockId(k)),
+                    Some(Producer::Block(k)) => Some(crate::ids::BlockId(k)),
                     _ => None,
                 })
                 .collect();

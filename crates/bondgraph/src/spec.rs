@@ -50,14 +50,14 @@
 //! fields and kd, derivative_filter_s), `supply_limit` (command, motor_speed,
 //! torque_constant_n_m_per_a, resistance_ohm, voltage_max_v, current_max_a).
 
+use crate::block::Block;
+use crate::builder::BondGraphBuilder;
 use crate::controller::{PiController, PidController};
 use crate::error::{GraphError, SystemError};
-use crate::graph::{
-    BlockId, BondGraph, BondGraphBuilder, BondId, ElementId, ElementKind, InputId, Modulus,
-    PortCausality, SourceValue,
-};
+use crate::graph::{BondGraph, ElementKind, Modulus, PortCausality, SourceValue};
+use crate::ids::{BlockId, BondId, ElementId, InputId};
 use crate::law::{Law, ScalarLaw};
-use crate::signal::{Block, SignalRef};
+use crate::signal::SignalRef;
 use crate::supply_limit::SupplyLimit;
 use crate::system::System;
 use crate::time_table::TimeTable;

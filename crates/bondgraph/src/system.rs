@@ -16,9 +16,11 @@
 //! power. The junction structure is power continuous, so P_stored = P_supplied − P_dissipated
 //! holds at every evaluation up to rounding.
 
-use crate::causality::{self, CausalReport};
+use crate::causal_report::CausalReport;
+use crate::causality;
 use crate::error::{EvalError, SystemError};
-use crate::graph::{BlockId, BondGraph, BondId, ElementId, ElementKind, Modulus, SourceValue};
+use crate::graph::{BondGraph, ElementKind, Modulus, SourceValue};
+use crate::ids::{BlockId, BondId, ElementId};
 use crate::law::{mat_t_vec, mat_vec};
 use crate::order::{self, Op, TwoPortMode};
 use crate::signal::SignalRef;

@@ -2,7 +2,8 @@
 //! integral causality everywhere, derivative causality, an algebraic loop, and conflicts,
 //! each reported as such with the bonds and elements named.
 
-use roverdyn_bondgraph::causality::{self, ScapStep};
+use roverdyn_bondgraph::causal_report::ScapStep;
+use roverdyn_bondgraph::causality;
 use roverdyn_bondgraph::{BondGraphBuilder, ElementKind, PortCausality, System, SystemError};
 
 #[test]

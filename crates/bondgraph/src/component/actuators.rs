@@ -28,12 +28,14 @@
 //! ```
 
 use super::{ComponentError, Probe};
+use crate::block::Block;
+use crate::builder::BondGraphBuilder;
 use crate::drivetrain::{
     DcMotor, DcMotorParams, GearboxParams, Load, add_drive_actuator, add_steering_actuator,
     datasheet,
 };
-use crate::graph::{BlockId, BondGraphBuilder, BondId};
-use crate::signal::{Block, SignalRef};
+use crate::ids::{BlockId, BondId};
+use crate::signal::SignalRef;
 use crate::time_table::TimeTable;
 use serde::Deserialize;
 

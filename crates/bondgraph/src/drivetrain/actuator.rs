@@ -7,10 +7,13 @@
 
 use super::dc_motor::{DcMotor, DcMotorParams, Supply, add_dc_motor};
 use super::gearbox::{Gearbox, GearboxParams, add_gearbox};
+use crate::block::Block;
+use crate::builder::BondGraphBuilder;
 use crate::controller::{PiController, PidController};
 use crate::error::GraphError;
-use crate::graph::{BlockId, BondGraphBuilder, BondId, ElementId, ElementKind, PortCausality};
-use crate::signal::{Block, SignalRef};
+use crate::graph::{ElementKind, PortCausality};
+use crate::ids::{BlockId, BondId, ElementId};
+use crate::signal::SignalRef;
 
 /// What the gearbox output drives.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,9 +10,12 @@
 //! `V_emf = k ω`, `τ = k i`, and the rotor is a 1-junction (one speed). States: the flux
 //! linkage `L i` and the rotor momentum `J ω`.
 
+use crate::block::Block;
+use crate::builder::BondGraphBuilder;
 use crate::error::GraphError;
-use crate::graph::{BlockId, BondGraphBuilder, BondId, ElementId, ElementKind, PortCausality};
-use crate::signal::{Block, SignalRef};
+use crate::graph::{ElementKind, PortCausality};
+use crate::ids::{BlockId, BondId, ElementId};
+use crate::signal::SignalRef;
 use crate::supply_limit::SupplyLimit;
 
 /// Motor constants, SI.

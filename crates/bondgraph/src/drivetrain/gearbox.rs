@@ -12,8 +12,10 @@
 //! `k_t` with damping `c_t` sits between the gearbox output (speed ω_out) and the joint (speed
 //! q̇), so the shaft torque is the state-dependent `k_t Δθ + c_t (ω_out − q̇)`.
 
+use crate::builder::BondGraphBuilder;
 use crate::error::GraphError;
-use crate::graph::{BondGraphBuilder, BondId, ElementId, ElementKind};
+use crate::graph::ElementKind;
+use crate::ids::{BondId, ElementId};
 use crate::law::{Law, ScalarLaw};
 
 /// Gearbox constants, SI, output side.
