@@ -252,6 +252,10 @@ impl BondGraph {
     pub fn blocks(&self) -> &[(String, Block)] {
         &self.blocks
     }
+    /// The named scalar external inputs, indexed by [`InputId`].
+    pub fn inputs(&self) -> &[String] {
+        &self.inputs
+    }
     /// One element.
     pub fn element(&self, id: ElementId) -> &Element {
         &self.elements[id.0]

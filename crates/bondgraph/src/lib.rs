@@ -16,8 +16,9 @@
 //!    that holds every bond's effort, flow and power and the energy flows.
 //! 4. [`spec`] reads the TOML bond-graph format; [`dot`] draws the graph in Graphviz DOT.
 //! 5. [`drivetrain`] builds DC motors, gearboxes and actuators from these elements.
-//! 6. [`component`] joins a [`System`] to the multibody mechanism's joints as a
-//!    `roverdyn_system::Component`, and reads the scenario's `[drivetrain]` section.
+//!
+//! The core does not know the multibody mechanism: the `roverdyn-drivetrain` crate joins a
+//! [`System`] to the mechanism's joints and reads the scenario's `[drivetrain]` section.
 //!
 //! Sign conventions: a one-port element's "own" flow is the flow into it (the bond's flow if the
 //! half-arrow points at it, minus that otherwise). Power supplied by sources and ports is the
@@ -27,7 +28,6 @@ pub mod block;
 pub mod builder;
 pub mod causal_report;
 pub mod causality;
-pub mod component;
 pub mod controller;
 pub mod dot;
 pub mod drivetrain;
@@ -47,7 +47,6 @@ pub mod time_table;
 pub use block::Block;
 pub use builder::BondGraphBuilder;
 pub use causal_report::CausalReport;
-pub use component::{BondGraphComponent, ComponentError, Probe};
 pub use error::{EvalError, GraphError, SystemError};
 pub use graph::{Bond, BondGraph, Element, ElementKind, Modulus, PortCausality, SourceValue};
 pub use ids::{BlockId, BondId, ElementId, InputId};

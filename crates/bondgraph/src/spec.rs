@@ -396,7 +396,7 @@ pub fn parse(text: &str) -> Result<BondGraph, SpecError> {
 /// Parses bond-graph TOML into a builder, for callers that add more before building (the
 /// drivetrain section's actuator shorthand). Field errors are reported here; the graph's
 /// structure is validated by [`BondGraphBuilder::build`].
-pub(crate) fn parse_builder(text: &str) -> Result<BondGraphBuilder, SpecError> {
+pub fn parse_builder(text: &str) -> Result<BondGraphBuilder, SpecError> {
     let raw: RawFile = toml::from_str(text).map_err(|e| SpecError::Toml(e.to_string()))?;
     let mut heads = Vec::new();
     for (i, t) in raw.elements.iter().enumerate() {

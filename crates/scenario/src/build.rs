@@ -116,7 +116,7 @@ impl ScenarioSpec {
                 },
             )?;
         if let Some(d) = &self.drivetrain {
-            let c = roverdyn_bondgraph::component::build_component(d, model)
+            let c = roverdyn_drivetrain::build_component(d, model)
                 .map_err(|e| self.error(e.path, e.reason))?;
             components.push(Box::new(c));
         }

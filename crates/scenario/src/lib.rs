@@ -61,7 +61,7 @@
 //! - `[contact]` (`roverdyn_contact::ContactSection`): `[contact.terrain]`, `[[contact.wheels]]`
 //!   (per-wheel `model = "rigid" | "hybrid" | "wong-reece"` and `tracking = "projection" |
 //!   "kinematics"`), `[[contact.obstacles]]`, `[[contact.soils]]`;
-//! - `[drivetrain]` (`roverdyn_bondgraph::component::DrivetrainSpec`): a bond graph whose port
+//! - `[drivetrain]` (`roverdyn_drivetrain::DrivetrainSpec`): a bond graph whose port
 //!   elements drive joints, `[[drivetrain.connect]] port = "...", joint = "..."`.
 
 mod build;

@@ -29,9 +29,9 @@ pub struct RawScenario {
     /// Loop closures.
     #[serde(default)]
     pub loops: Vec<RawLoop>,
-    /// A bond-graph drivetrain driving joints through 1-D ports (`roverdyn_bondgraph`'s section
+    /// A bond-graph drivetrain driving joints through 1-D ports (`roverdyn_drivetrain`'s section
     /// format: elements, blocks, bonds, `connect` port→joint, outputs).
-    pub drivetrain: Option<roverdyn_bondgraph::component::DrivetrainSpec>,
+    pub drivetrain: Option<roverdyn_drivetrain::DrivetrainSpec>,
     /// Wheel–terrain and wheel–obstacle contacts (`roverdyn_contact`'s section format:
     /// `terrain`, `wheels`, `obstacles`, `soils`).
     #[serde(default)]

@@ -27,7 +27,7 @@ pub struct ScenarioSpec {
     /// Simulation and output settings.
     pub settings: SimSettings,
     /// The `[drivetrain]` section, checked against the model when it is built.
-    pub drivetrain: Option<roverdyn_bondgraph::component::DrivetrainSpec>,
+    pub drivetrain: Option<roverdyn_drivetrain::DrivetrainSpec>,
     /// The `[contact]` section (terrain, wheels, obstacles, soils), checked against the model
     /// when it is built.
     pub contact: roverdyn_contact::ContactSection,

@@ -1,8 +1,8 @@
 //! Bad drivetrain sections and connections are rejected with the field path and the reason.
 
 use nalgebra::{Matrix3, Vector3};
-use roverdyn_bondgraph::component::{DrivetrainSpec, build_component, parse_drivetrain};
-use roverdyn_bondgraph::{BondGraphComponent, ComponentError};
+use roverdyn_drivetrain::{BondGraphComponent, ComponentError};
+use roverdyn_drivetrain::{DrivetrainSpec, build_component, parse_drivetrain};
 use roverdyn_multibody::{JointKind, JointSpec, Model, ModelBuilder};
 use roverdyn_spatial::{Pose, SpatialInertia};
 use roverdyn_system::{Component, Gives, check_assembly};

@@ -16,122 +16,13 @@
 //! reports `supplied_w` = the power of its Se/Sf/MSe/MSf sources only, `dissipated_w` = its
 //! resistors', and `stored_energy` = the graph's H(x).
 
-mod actuators;
-mod section;
-
-pub use actuators::{
-    AngleSchedule, DriveSpec, GearboxParamsSpec, GearboxSpec, MotorParamsSpec, MotorSpec,
-    SpeedSchedule, SteerSpec,
-};
-pub use section::{
-    BondSpec, ConnectSpec, DrivetrainSpec, OutputSpec, build_component, load_drivetrain_file,
-    parse_drivetrain,
-};
-
-use crate::error::EvalError;
-use crate::graph::{BondGraph, ElementKind, PortCausality};
-use crate::ids::{BlockId, BondId, ElementId};
-use crate::system::{System, Workspace};
+use crate::error::ComponentError;
+use crate::probe::Probe;
+use roverdyn_bondgraph::{BondId, ElementId, ElementKind, EvalError, PortCausality};
+use roverdyn_bondgraph::{System, Workspace};
 use roverdyn_multibody::Model;
 use roverdyn_system::{Component, ComponentPower, Gives, MechanismView, PortEfforts, PortUse};
 use std::cell::RefCell;
-
-/// A connection or output that does not fit the bond graph or the mechanism. `path` names the
-/// field (`connect[1].joint`, `drivetrain.output[0].signal`).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{path}: {reason}")]
-pub struct ComponentError {
-    /// The field.
-    pub path: String,
-    /// What is wrong.
-    pub reason: String,
-}
-
-impl ComponentError {
-    fn new(path: impl Into<String>, reason: impl Into<String>) -> Self {
-        Self {
-            path: path.into(),
-            reason: reason.into(),
-        }
-    }
-}
-
-/// A value of the bond graph reported as an output signal.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Probe {
-    /// Component `k` of a bond's effort.
-    Effort(BondId, usize),
-    /// Component `k` of a bond's flow.
-    Flow(BondId, usize),
-    /// A bond's power eᵀf along its half-arrow [W].
-    Power(BondId),
-    /// Component `k` of a C's or I's energy variable (q or p).
-    State(ElementId, usize),
-    /// A signal block's output.
-    Block(BlockId),
-}
-
-impl Probe {
-    /// Parses `"effort:BOND"`, `"flow:BOND"` (`[k]` for a component of a vector bond),
-    /// `"power:BOND"`, `"state:ELEMENT"` (`[k]` likewise) or `"block:NAME"`.
-    pub fn parse(text: &str, graph: &BondGraph) -> Result<Probe, String> {
-        let (kind, rest) = text.split_once(':').ok_or_else(|| {
-            format!("'{text}' is not 'kind:name' (effort, flow, power, state, block)")
-        })?;
-        let (name, k) = match rest.split_once('[') {
-            Some((n, c)) => {
-                let k = c
-                    .strip_suffix(']')
-                    .and_then(|c| c.parse::<usize>().ok())
-                    .ok_or_else(|| format!("'{text}': bad component index"))?;
-                (n, k)
-            }
-            None => (rest, 0),
-        };
-        let bond = || {
-            let b = graph
-                .bond_id(name)
-                .ok_or_else(|| format!("'{text}' names no bond '{name}'"))?;
-            let dim = graph.bond(b).dim;
-            if k >= dim {
-                return Err(format!("'{text}': component {k} of a {dim}-D bond"));
-            }
-            Ok(b)
-        };
-        match kind {
-            "effort" => Ok(Probe::Effort(bond()?, k)),
-            "flow" => Ok(Probe::Flow(bond()?, k)),
-            "power" => Ok(Probe::Power(bond()?)),
-            "state" => {
-                let e = graph
-                    .element_id(name)
-                    .ok_or_else(|| format!("'{text}' names no element '{name}'"))?;
-                let dim = match &graph.element(e).kind {
-                    ElementKind::C { initial, .. } | ElementKind::I { initial, .. } => {
-                        initial.len()
-                    }
-                    other => {
-                        return Err(format!(
-                            "'{text}': element '{name}' is a {}, only C and I have states",
-                            other.label()
-                        ));
-                    }
-                };
-                if k >= dim {
-                    return Err(format!("'{text}': component {k} of a {dim}-D state"));
-                }
-                Ok(Probe::State(e, k))
-            }
-            "block" => graph
-                .block_id(name)
-                .map(Probe::Block)
-                .ok_or_else(|| format!("'{text}' names no block '{name}'")),
-            _ => Err(format!(
-                "'{text}': unknown kind '{kind}' (expected effort, flow, power, state, block)"
-            )),
-        }
-    }
-}
 
 /// One joint port: a graph port and the joint it drives.
 #[derive(Debug, Clone)]
@@ -197,7 +88,7 @@ impl BondGraphComponent {
         prefix: &str,
     ) -> Result<Self, ComponentError> {
         let graph = system.graph();
-        if let Some(input) = graph.inputs.first() {
+        if let Some(input) = graph.inputs().first() {
             return Err(ComponentError::new(
                 prefix,
                 format!(

@@ -7,7 +7,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{DVector, Matrix3, Vector3};
 use roverdyn_bondgraph::drivetrain::{Load, add_drive_actuator, add_steering_actuator, datasheet};
-use roverdyn_bondgraph::{BondGraphBuilder, BondGraphComponent, SignalRef, System};
+use roverdyn_bondgraph::{BondGraphBuilder, SignalRef, System};
+use roverdyn_drivetrain::BondGraphComponent;
 use roverdyn_multibody::{
     JointKind, JointSpec, Model, ModelBuilder, Workspace, forward_kinematics, forward_velocities,
 };

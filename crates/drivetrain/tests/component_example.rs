@@ -1,7 +1,7 @@
 //! The example scenario `examples/dc_motor_pendulum.toml`: a DC motor and gearbox (bond graph)
 //! lifting the multibody pendulum through a joint port, with the assembly's energy audit.
 
-use roverdyn_bondgraph::component::{DrivetrainSpec, build_component};
+use roverdyn_drivetrain::{DrivetrainSpec, build_component};
 use roverdyn_sim::{RunOutcome, RunSettings, simulate_assembly};
 use std::path::PathBuf;
 

@@ -1,4 +1,4 @@
-//! The `[drivetrain]` section of a scenario file: a bond graph in the format of [`crate::spec`]
+//! The `[drivetrain]` section of a scenario file: a bond graph in the format of [`roverdyn_bondgraph::spec`]
 //! plus the map from its ports to the mechanism's joints and the signals to report.
 //!
 //! ```toml
@@ -26,11 +26,12 @@
 //!
 //! Named `inputs` are not part of the section: nothing would feed them inside the assembly.
 
-use super::actuators::{self, DriveSpec, Expanded, SteerSpec};
-use super::{BondGraphComponent, ComponentError, Probe};
-use crate::graph::BondGraph;
-use crate::spec::{self, SpecError};
-use crate::system::System;
+use crate::actuators::{self, DriveSpec, Expanded, SteerSpec};
+use crate::component::BondGraphComponent;
+use crate::error::ComponentError;
+use crate::probe::Probe;
+use roverdyn_bondgraph::spec::{self, SpecError};
+use roverdyn_bondgraph::{BondGraph, System};
 use roverdyn_multibody::Model;
 use serde::Deserialize;
 use std::path::Path;
@@ -161,7 +162,7 @@ pub fn build_component(
             .map_err(|e| ComponentError::new(format!("{SECTION}.drive/steer"), e.reason))?;
     }
     for (i, o) in spec.output.iter().enumerate() {
-        let probe = Probe::parse(&o.signal, c.system.graph())
+        let probe = Probe::parse(&o.signal, c.system().graph())
             .map_err(|r| ComponentError::new(format!("{SECTION}.output[{i}].signal"), r))?;
         c = c
             .with_output(o.name.clone(), probe)

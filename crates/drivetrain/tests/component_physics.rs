@@ -4,13 +4,13 @@
 //! steering actuator holding a gravity-loaded joint through its compliant shaft.
 
 use nalgebra::{Matrix3, Vector3};
-use roverdyn_bondgraph::component::{BondGraphComponent, Probe};
 use roverdyn_bondgraph::controller::PiController;
 use roverdyn_bondgraph::drivetrain::{
     DcMotorParams, GearboxParams, Load, Supply, add_dc_motor, add_gearbox, add_steering_actuator,
     datasheet,
 };
 use roverdyn_bondgraph::{Block, BondGraphBuilder, ElementKind, PortCausality, SignalRef, System};
+use roverdyn_drivetrain::{BondGraphComponent, Probe};
 use roverdyn_integrators::{IntegratorKind, IntegratorSettings};
 use roverdyn_multibody::{JointKind, JointSpec, Model, ModelBuilder, State};
 use roverdyn_sim::{RunOutcome, RunSettings, simulate_assembly};

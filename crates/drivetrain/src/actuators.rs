@@ -1,6 +1,6 @@
 //! `[[drivetrain.drive]]` and `[[drivetrain.steer]]`: wheel drives and steering actuators written
 //! as one table each instead of element by element. Each expands, through the drivetrain library
-//! ([`crate::drivetrain`]), into a DC motor on a current- and voltage-limited supply, a gearbox
+//! ([`roverdyn_bondgraph::drivetrain`]), into a DC motor on a current- and voltage-limited supply, a gearbox
 //! with its output compliance, a speed (drive) or angle (steer) controller, a flow-in joint
 //! port connected to the named joint, and output columns from motor to joint.
 //!
@@ -27,16 +27,13 @@
 //! derivative_filter_s = 0.005
 //! ```
 
-use super::{ComponentError, Probe};
-use crate::block::Block;
-use crate::builder::BondGraphBuilder;
-use crate::drivetrain::{
+use crate::error::ComponentError;
+use crate::probe::Probe;
+use roverdyn_bondgraph::drivetrain::{
     DcMotor, DcMotorParams, GearboxParams, Load, add_drive_actuator, add_steering_actuator,
     datasheet,
 };
-use crate::ids::{BlockId, BondId};
-use crate::signal::SignalRef;
-use crate::time_table::TimeTable;
+use roverdyn_bondgraph::{Block, BlockId, BondGraphBuilder, BondId, SignalRef, TimeTable};
 use serde::Deserialize;
 
 /// Motors known by name: `(name, parameters)`.
@@ -175,7 +172,7 @@ pub struct SteerSpec {
 
 /// What the expansion adds besides the graph: the port-to-joint connections and the columns.
 #[derive(Debug, Default)]
-pub(super) struct Expanded {
+pub(crate) struct Expanded {
     pub connections: Vec<(String, String)>,
     pub outputs: Vec<(String, Probe)>,
     /// Loss columns as (column, bond into the resistor): resolved to bond powers once the
@@ -352,7 +349,7 @@ fn actuator_outputs(name: &str, motor: &DcMotor, output_bond: BondId) -> Vec<(St
 }
 
 /// Adds every drive and steering actuator to `b`; errors name `drivetrain.drive[k].field`.
-pub(super) fn expand(
+pub(crate) fn expand(
     b: &mut BondGraphBuilder,
     drives: &[DriveSpec],
     steers: &[SteerSpec],
