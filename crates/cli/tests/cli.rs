@@ -528,7 +528,7 @@ fn library_sweep(
     slip_angle_deg: f64,
     slips: &[f64],
 ) -> Vec<roverdyn_terramechanics::testbed::TestPoint> {
-    use roverdyn_terramechanics::grousers::Grousers;
+    use roverdyn_terramechanics::laws::grousers::Grousers;
     use roverdyn_terramechanics::wong_reece::{
         DEFAULT_QUADRATURE_POINTS, WongReece, WongReeceWheel,
     };

@@ -19,8 +19,8 @@ use nalgebra::Vector3;
 use roverdyn_contact::{ContactSection, PairReading, WheelContact, build_wheel_contacts};
 use roverdyn_multibody::{self as mb, Model, Workspace};
 use roverdyn_sim::{MechanismView, RunStatus, simulate_assembly};
-use roverdyn_terramechanics::grousers::Grousers;
-use roverdyn_terramechanics::slip_sinkage::SlipSinkage;
+use roverdyn_terramechanics::laws::grousers::Grousers;
+use roverdyn_terramechanics::laws::slip_sinkage::SlipSinkage;
 use roverdyn_terramechanics::wong_reece::{DEFAULT_QUADRATURE_POINTS, Operating, WheelForces};
 use roverdyn_terramechanics::{
     Soil, SoilDatabase, SoilMemory, SoilSpec, WongReece, WongReeceWheel,

@@ -1,7 +1,8 @@
 //! roverdyn-terramechanics: wheel-soil interaction for planetary rovers.
 //!
 //! - `laws`: the constitutive soil laws (Mohr-Coulomb, Bekker, Reece, unloading-reloading,
-//!   shear displacement, Janosi-Hanamoto), one per file, pure functions in SI units.
+//!   shear displacement, Janosi-Hanamoto, lateral shear, bulldozing, bearing capacity,
+//!   grousers, slip-sinkage), one per file, pure functions in SI units.
 //! - `bekker_wheel`, `exact_geometry`: Bekker's rigid wheel, closed form and exact arc.
 //! - `wong_reece`: the Wong-Reece rigid wheel with lateral force, slip-sinkage, grousers,
 //!   bulldozing and multi-pass memory; `testbed`: the steady-state single-wheel testbed.
@@ -11,19 +12,15 @@
 //!   `shear_strength`: published c-φ records without pressure-sinkage moduli (Mars regolith).
 
 pub mod bekker_wheel;
-pub mod bulldozing;
 pub mod database;
 pub mod error;
 pub mod exact_geometry;
 pub mod gradeability;
-pub mod grousers;
-pub mod lateral;
 pub mod laws;
 pub mod models;
 pub mod numeric;
 pub mod shear_strength;
 pub mod slip;
-pub mod slip_sinkage;
 pub mod soil;
 pub mod soil_memory;
 pub mod testbed;

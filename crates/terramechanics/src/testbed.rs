@@ -114,8 +114,8 @@ pub fn sweep_at_slip_angle(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bulldozing::hegedus_per_width_n_per_m;
     use crate::database::SoilDatabase;
+    use crate::laws::hegedus_bulldozing::hegedus_per_width_n_per_m;
     use crate::slip::speed_ratio;
     use crate::wong_reece::{DEFAULT_QUADRATURE_POINTS, WongReeceWheel};
 

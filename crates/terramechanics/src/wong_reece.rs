@@ -21,14 +21,13 @@
 //! substitution that removes the `(θc − θe)ⁿ` end behaviour; see
 //! `tests/wong_reece_convergence.rs` for the accuracy of the default point count.
 
-use crate::bulldozing;
 use crate::error::{TerraError, in_range, non_negative, positive};
-use crate::grousers::Grousers;
-use crate::lateral;
+use crate::laws::grousers::Grousers;
 use crate::laws::janosi_hanamoto::mobilised_fraction as mobilised;
+use crate::laws::slip_sinkage::SlipSinkage;
+use crate::laws::{bekker_bulldozing, hegedus_bulldozing, lateral};
 use crate::numeric::{brent, gauss_legendre::GaussLegendre};
 use crate::slip::speed_ratio;
-use crate::slip_sinkage::SlipSinkage;
 use crate::soil::Soil;
 use crate::soil_memory::SoilMemory;
 
@@ -413,7 +412,7 @@ impl WongReece {
                 acc[5] += weight * tau_max * mobilised(jy, t.k_lateral);
                 if let Some(gamma) = t.weight_density {
                     let h = (r * (theta.cos() - cos1)).max(0.0);
-                    let rb = bulldozing::hegedus_per_width_n_per_m(
+                    let rb = hegedus_bulldozing::hegedus_per_width_n_per_m(
                         h,
                         t.c,
                         soil.friction_angle_rad,
@@ -465,9 +464,14 @@ impl WongReece {
         let thrust = r * b * acc[2];
         let compaction = r * b * acc[1];
         let front_bulldozing = match (w.front_bulldozing, t.weight_density) {
-            (true, Some(gamma)) => {
-                bulldozing::bekker_wheel_n(2.0 * r, b, sinkage, t.c, soil.friction_angle_rad, gamma)
-            }
+            (true, Some(gamma)) => bekker_bulldozing::bekker_wheel_n(
+                2.0 * r,
+                b,
+                sinkage,
+                t.c,
+                soil.friction_angle_rad,
+                gamma,
+            ),
             _ => 0.0,
         };
         let resistance = compaction + front_bulldozing;

@@ -193,8 +193,8 @@ fn lateral_force_opposes_the_slip_angle_and_grows_with_it() {
 
 #[test]
 fn grousers_raise_thrust_and_slip_sinkage_deepens_the_rut() {
-    use roverdyn_terramechanics::grousers::Grousers;
-    use roverdyn_terramechanics::slip_sinkage::SlipSinkage;
+    use roverdyn_terramechanics::laws::grousers::Grousers;
+    use roverdyn_terramechanics::laws::slip_sinkage::SlipSinkage;
     let soil = SoilDatabase::built_in()
         .unwrap()
         .get("dry-sand")

@@ -6,7 +6,7 @@
 //! against the wheel's side wall:
 //! `Fs = ∫ [r b τy(θ) + Rb(h(θ)) (r − h(θ) cos θ)] dθ` over the contact arc,
 //! `τy = (c + σ tan φ)(1 − exp(−jy/Ky))`, `jy = ρ r (θ1 − θ) tan β`, `h(θ) = r (cos θ − cos θ1)`,
-//! `Rb` from Hegedus (see `bulldozing::hegedus_per_width_n_per_m`).
+//! `Rb` from Hegedus (see `hegedus_bulldozing::hegedus_per_width_n_per_m`).
 
 /// The lateral shear displacement [m] at rim angle `θ`: the lateral speed `V tan β` times the
 /// time `(θ1 − θ)/ω` the point has spent in contact, i.e. `ρ r (θ1 − θ) tan β` with `ρ = V/(rω)`

@@ -1,0 +1,59 @@
+//! Bekker's bulldozing resistance: soil pushed ahead of a sunk rigid wheel.
+
+use super::bearing_capacity;
+use std::f64::consts::{FRAC_PI_4, PI};
+
+/// Bekker's bulldozing resistance [N] of a rigid wheel of diameter `D`, width `b`, sinkage `z`
+/// (Bekker 1956, *Theory of Land Locomotion*; in the form restated by Apostolopoulos (2001),
+/// *Analytical configuration of wheeled robotic locomotion*, CMU-RI-TR-01-08, ch. 3):
+///
+/// `Rb = b sin(α+φ)/(2 sin α cos φ) (2 z c Kc + γ z² Kγ) + π l0³ γ (90° − φ)/540 + π c l0²/180
+///       + c l0² tan(45° + φ/2)`,
+/// with `α = acos(1 − 2z/D)`, `l0 = z tan²(45° − φ/2)`, `Kc = (Nc − tan φ) cos² φ`,
+/// `Kγ = (2 Nγ/tan φ + 1) cos² φ`; `γ` is the weight density [N/m³] and angles in the
+/// empirical 540 and 180 terms are in degrees, as in the source.
+pub fn bekker_wheel_n(
+    diameter_m: f64,
+    width_m: f64,
+    sinkage_m: f64,
+    cohesion_pa: f64,
+    friction_angle_rad: f64,
+    weight_density_n_per_m3: f64,
+) -> f64 {
+    let z = sinkage_m.clamp(0.0, diameter_m / 2.0);
+    if z <= 0.0 {
+        return 0.0;
+    }
+    let (phi, c, gamma) = (friction_angle_rad, cohesion_pa, weight_density_n_per_m3);
+    let (nq, nc, _) = bearing_capacity::factors(phi);
+    let cos2 = phi.cos().powi(2);
+    let kc = (nc - phi.tan()) * cos2;
+    // 2 Nγ / tan φ = 4 (Nq + 1) with Vesić's Nγ: finite at φ = 0.
+    let kgamma = (4.0 * (nq + 1.0) + 1.0) * cos2;
+    let alpha = (1.0 - 2.0 * z / diameter_m).acos();
+    let l0 = z * (FRAC_PI_4 - phi / 2.0).tan().powi(2);
+    let front = width_m * (alpha + phi).sin() / (2.0 * alpha.sin() * phi.cos())
+        * (2.0 * z * c * kc + gamma * z * z * kgamma);
+    let phi_deg = phi.to_degrees();
+    front
+        + PI * l0.powi(3) * gamma * (90.0 - phi_deg) / 540.0
+        + PI * c * l0 * l0 / 180.0
+        + c * l0 * l0 * (FRAC_PI_4 + phi / 2.0).tan()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bulldozing_vanishes_without_sinkage_and_grows_with_it() {
+        let f = |z| bekker_wheel_n(0.5, 0.2, z, 1040.0, 28f64.to_radians(), 1600.0 * 9.81);
+        assert_eq!(f(0.0), 0.0);
+        let mut last = 0.0;
+        for z in [0.005, 0.01, 0.02, 0.04, 0.08] {
+            let r = f(z);
+            assert!(r.is_finite() && r > last, "z = {z}: {r}");
+            last = r;
+        }
+    }
+}

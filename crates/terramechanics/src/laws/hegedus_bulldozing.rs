@@ -1,0 +1,34 @@
+//! Hegedus's bulldozing force of a blade: soil pushed beside (or ahead of) a sunk wheel.
+
+use std::f64::consts::FRAC_PI_4;
+
+/// Hegedus's bulldozing force per unit length of a blade sunk by `h` [N/m], as used for the side
+/// bulldozing of a wheel by Ishigami et al. (2007), J. Field Robotics 24(3):233-250, eqs. 17-19:
+/// `Rb = D1 (c h + D2 γ h²/2)`, `D1 = cot X + tan(X + φ)`, `D2 = cot X + cot² X / cot φ`,
+/// `X = 45° − φ/2`; `γ` is the weight density [N/m³].
+pub fn hegedus_per_width_n_per_m(
+    depth_m: f64,
+    cohesion_pa: f64,
+    friction_angle_rad: f64,
+    weight_density_n_per_m3: f64,
+) -> f64 {
+    let h = depth_m.max(0.0);
+    let phi = friction_angle_rad;
+    let x = FRAC_PI_4 - phi / 2.0;
+    let cot_x = 1.0 / x.tan();
+    let d1 = cot_x + (x + phi).tan();
+    let d2 = cot_x + cot_x * cot_x * phi.tan();
+    d1 * (cohesion_pa * h + d2 * weight_density_n_per_m3 * h * h / 2.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hegedus_pure_cohesion() {
+        // φ = 0: X = 45°, D1 = 1 + 1 = 2, D2 = 1 + 0 = 1: Rb = 2 (c h + γ h²/2).
+        let r = hegedus_per_width_n_per_m(0.1, 1000.0, 0.0, 10_000.0);
+        assert!((r - 2.0 * (100.0 + 50.0)).abs() < 1e-9);
+    }
+}
