@@ -11,8 +11,8 @@ use roverdyn_sim::testbed::{
     DynamicTestPoint, DynamicTestbed, RigModel, WongReeceOptions, dynamic_wheel_test,
 };
 use roverdyn_terramechanics::laws::grousers::Grousers;
-use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 use roverdyn_terramechanics::laws::slip_sinkage::SlipSinkage;
+use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 use roverdyn_terramechanics::testbed::sweep_at_slip_angle;
 use roverdyn_terramechanics::wong_reece::{DEFAULT_QUADRATURE_POINTS, WongReece, WongReeceWheel};
 use roverdyn_terramechanics::{PressureSinkage, Soil, SoilDatabase};

@@ -37,10 +37,10 @@ use roverdyn_integrators::{IntegratorKind, IntegratorSettings};
 use roverdyn_multibody::{JointKind, JointSpec, Model, ModelBuilder, State};
 use roverdyn_spatial::{Pose, SpatialInertia};
 use roverdyn_terramechanics::laws::grousers::Grousers;
+use roverdyn_terramechanics::laws::slip_sinkage::SlipSinkage;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 use roverdyn_terramechanics::models::wong_reece_model::WongReeceModel;
 use roverdyn_terramechanics::slip::slip_ratio;
-use roverdyn_terramechanics::laws::slip_sinkage::SlipSinkage;
 use roverdyn_terramechanics::wong_reece::{
     DEFAULT_QUADRATURE_POINTS, MAX_SLIP_ANGLE_RAD, Operating,
 };
