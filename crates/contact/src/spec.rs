@@ -69,9 +69,9 @@ use roverdyn_multibody::{BodyId, Model};
 use roverdyn_spatial::Pose;
 use roverdyn_system::Component;
 use roverdyn_terramechanics::laws::grousers::Grousers;
+use roverdyn_terramechanics::laws::slip_sinkage::SlipSinkage;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 use roverdyn_terramechanics::models::wong_reece_model::WongReeceModel;
-use roverdyn_terramechanics::laws::slip_sinkage::SlipSinkage;
 use roverdyn_terramechanics::wong_reece::DEFAULT_QUADRATURE_POINTS;
 use roverdyn_terramechanics::{Soil, SoilDatabase, SoilSpec, WongReece, WongReeceWheel};
 use serde::Deserialize;
@@ -537,7 +537,7 @@ impl WheelSpec {
                 let wheel = WongReeceWheel {
                     radius_m: self.radius_m,
                     width_m: self.width_m,
-                    exit_angle_rad: exit.to_radians(),
+                    exit_angle_rad: roverdyn_units::rad_from_deg(exit),
                     c1,
                     c2,
                     grousers: self.grousers(path)?,

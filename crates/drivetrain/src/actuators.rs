@@ -34,6 +34,7 @@ use roverdyn_bondgraph::drivetrain::{
     datasheet,
 };
 use roverdyn_bondgraph::{Block, BlockId, BondGraphBuilder, BondId, SignalRef, TimeTable};
+use roverdyn_units::rad_from_deg;
 use serde::Deserialize;
 
 /// Motors known by name: `(name, parameters)`.
@@ -282,14 +283,14 @@ fn gearbox(spec: &GearboxSpec, path: &str) -> Result<GearboxParams, ComponentErr
     Ok(g)
 }
 
-/// A setpoint block: a constant or a schedule, exactly one of them; `scale` converts the
+/// A setpoint block: a constant or a schedule, exactly one of them; `to_si` converts the
 /// written unit to SI (degrees to radians for steering).
 fn setpoint(
     b: &mut BondGraphBuilder,
     name: String,
     constant: Option<f64>,
     schedule: Option<(&[f64], &[f64])>,
-    scale: f64,
+    to_si: fn(f64) -> f64,
     path: &str,
     keys: [&str; 2],
 ) -> Result<BlockId, ComponentError> {
@@ -303,12 +304,12 @@ fn setpoint(
             }
             Block::Step {
                 time_s: 0.0,
-                before: v * scale,
-                after: v * scale,
+                before: to_si(v),
+                after: to_si(v),
             }
         }
         (None, Some((t, v))) => Block::Table(
-            TimeTable::new(t.to_vec(), v.iter().map(|x| x * scale).collect())
+            TimeTable::new(t.to_vec(), v.iter().map(|x| to_si(*x)).collect())
                 .map_err(|r| ComponentError::new(format!("{path}.{}", keys[1]), r))?,
         ),
         _ => {
@@ -366,7 +367,7 @@ pub(crate) fn expand(
             d.speed_schedule
                 .as_ref()
                 .map(|s| (s.time_s.as_slice(), s.rad_per_s.as_slice())),
-            1.0,
+            |rad_per_s| rad_per_s,
             &path,
             ["speed_rad_per_s", "speed_schedule"],
         )?;
@@ -402,7 +403,7 @@ pub(crate) fn expand(
             s.angle_schedule
                 .as_ref()
                 .map(|a| (a.time_s.as_slice(), a.deg.as_slice())),
-            std::f64::consts::PI / 180.0,
+            rad_from_deg,
             &path,
             ["angle_deg", "angle_schedule"],
         )?;

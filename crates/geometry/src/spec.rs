@@ -11,6 +11,7 @@ use crate::terrain::{FormulaTerrain, GaussianHill, GaussianHills, InclinedPlane,
 use crate::wheel::{RoundedWheel, Sphere, Spheroid};
 use nalgebra::{Rotation3, Vector3};
 use roverdyn_spatial::Pose;
+use roverdyn_units::rad_from_deg;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -212,8 +213,8 @@ impl TerrainSpec {
                 downhill_azimuth_deg,
                 height_m,
             } => EnvironmentSurface::InclinedPlane(InclinedPlane {
-                slope_rad: slope_deg.to_radians(),
-                downhill_azimuth_rad: downhill_azimuth_deg.to_radians(),
+                slope_rad: rad_from_deg(*slope_deg),
+                downhill_azimuth_rad: rad_from_deg(*downhill_azimuth_deg),
                 height_m: *height_m,
             }),
             TerrainSpec::Sinusoid {
@@ -224,8 +225,8 @@ impl TerrainSpec {
             } => EnvironmentSurface::Sinusoid(Sinusoid {
                 amplitude_m: *amplitude_m,
                 wavelength_m: *wavelength_m,
-                azimuth_rad: azimuth_deg.to_radians(),
-                phase_rad: phase_deg.to_radians(),
+                azimuth_rad: rad_from_deg(*azimuth_deg),
+                phase_rad: rad_from_deg(*phase_deg),
             }),
             TerrainSpec::GaussianHills { base_m, hills } => {
                 EnvironmentSurface::GaussianHills(GaussianHills {
@@ -445,7 +446,7 @@ impl ObstacleSpec {
         for (i, v) in self.rpy_deg.iter().enumerate() {
             finite(path, &format!("rpy_deg[{i}]"), *v)?;
         }
-        let [r, p, y] = self.rpy_deg.map(f64::to_radians);
+        let [r, p, y] = self.rpy_deg.map(rad_from_deg);
         Ok(Pose::new(
             Rotation3::from_euler_angles(r, p, y),
             Vector3::from(self.position_m),

@@ -160,7 +160,7 @@ fn axis(cx: &Cx<'_>, path: &str, v: Option<&[f64]>) -> Result<Unit<Vector3<f64>>
 /// Roll, pitch, yaw in degrees about the fixed x, y, z axes: `R = Rz(yaw) Ry(pitch) Rx(roll)`
 /// (the URDF convention).
 fn rpy(cx: &Cx<'_>, path: &str, v: Option<&[f64]>) -> Result<UnitQuaternion<f64>> {
-    let d = vec3(cx, path, v, Vector3::zeros())?.map(f64::to_radians);
+    let d = vec3(cx, path, v, Vector3::zeros())?.map(roverdyn_units::rad_from_deg);
     Ok(UnitQuaternion::from_euler_angles(d.x, d.y, d.z))
 }
 
@@ -188,9 +188,8 @@ fn angle(
             format!("give either `{rad_key}` or `{deg_key}`, not both"),
         ),
         (Some(r), None) => finite(cx, &format!("{base}.{rad_key}"), r).map(Some),
-        (None, Some(d)) => {
-            finite(cx, &format!("{base}.{deg_key}"), d).map(|d| Some(d.to_radians()))
-        }
+        (None, Some(d)) => finite(cx, &format!("{base}.{deg_key}"), d)
+            .map(|d| Some(roverdyn_units::rad_from_deg(d))),
         (None, None) => Ok(None),
     }
 }

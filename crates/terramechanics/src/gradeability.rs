@@ -13,6 +13,7 @@ use crate::error::TerraError;
 use crate::soil::Soil;
 use crate::soil_memory::SoilMemory;
 use crate::wong_reece::{Operating, WongReece};
+use roverdyn_units::rad_from_deg;
 
 /// The steepest slope and the wheel's operating point there.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -114,7 +115,7 @@ pub fn gradeability(
     let (mut lo, mut hi) = (0.0, 0.0);
     let mut found = false;
     for k in 1..=80 {
-        let alpha = (k as f64).to_radians();
+        let alpha = rad_from_deg(k as f64);
         if excess(alpha)?.0 <= 0.0 {
             hi = alpha;
             found = true;

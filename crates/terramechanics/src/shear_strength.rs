@@ -8,6 +8,7 @@
 
 use crate::error::{TerraError, non_negative};
 use crate::laws::mohr_coulomb;
+use roverdyn_units::rad_from_deg;
 use serde::Deserialize;
 
 /// A published shear-strength record, SI units and radians; ranges are inclusive.
@@ -118,7 +119,7 @@ impl ShearStrengthSpec {
 /// A friction angle in [0, 90) degrees, returned in radians.
 fn angle(field: &str, deg: f64) -> Result<f64, TerraError> {
     if deg.is_finite() && (0.0..90.0).contains(&deg) {
-        Ok(deg.to_radians())
+        Ok(rad_from_deg(deg))
     } else {
         Err(TerraError::InvalidParameter {
             field: field.into(),

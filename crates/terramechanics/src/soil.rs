@@ -2,6 +2,7 @@
 
 use crate::error::{TerraError, in_range, non_negative, positive};
 use crate::laws::{bekker_pressure, reece_pressure};
+use roverdyn_units::{deg_from_rad, rad_from_deg};
 use serde::Deserialize;
 
 /// The pressure-sinkage law of a soil and its moduli.
@@ -102,7 +103,7 @@ impl Soil {
         if !(phi.is_finite() && (0.0..std::f64::consts::FRAC_PI_2).contains(&phi)) {
             return Err(TerraError::InvalidParameter {
                 field: f("friction_angle_deg"),
-                reason: format!("must lie in [0, 90) deg, got {} deg", phi.to_degrees()),
+                reason: format!("must lie in [0, 90) deg, got {} deg", deg_from_rad(phi)),
             });
         }
         positive(&f("shear_modulus_m"), self.shear_modulus_m)?;
@@ -224,7 +225,7 @@ impl SoilSpec {
             n: self.n,
             pressure,
             cohesion_pa: self.cohesion_pa,
-            friction_angle_rad: self.friction_angle_deg.to_radians(),
+            friction_angle_rad: rad_from_deg(self.friction_angle_deg),
             shear_modulus_m: self.shear_modulus_m,
             lateral_shear_modulus_m: self.lateral_shear_modulus_m,
             density_kg_per_m3: self.density_kg_per_m3,

@@ -7,6 +7,7 @@ use crate::error::TerraError;
 use crate::soil::Soil;
 use crate::soil_memory::SoilMemory;
 use crate::wong_reece::{MAX_SLIP_ANGLE_RAD, Operating, WongReece};
+use roverdyn_units::deg_from_rad;
 
 /// One steady-state point of the slip sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,8 +43,8 @@ pub fn check_slip_angle(slip_angle_rad: f64) -> Result<f64, TerraError> {
         reason: format!(
             "must be finite and within ±{MAX_SLIP_ANGLE_RAD} rad (±{:.2} deg; the lateral shear \
              grows with tan β, unbounded at 90 deg), got {slip_angle_rad} rad ({} deg)",
-            MAX_SLIP_ANGLE_RAD.to_degrees(),
-            slip_angle_rad.to_degrees()
+            deg_from_rad(MAX_SLIP_ANGLE_RAD),
+            deg_from_rad(slip_angle_rad)
         ),
     })
 }

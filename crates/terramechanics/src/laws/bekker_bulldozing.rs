@@ -1,6 +1,7 @@
 //! Bekker's bulldozing resistance: soil pushed ahead of a sunk rigid wheel.
 
 use super::bearing_capacity;
+use roverdyn_units::deg_from_rad;
 use std::f64::consts::{FRAC_PI_4, PI};
 
 /// Bekker's bulldozing resistance [N] of a rigid wheel of diameter `D`, width `b`, sinkage `z`
@@ -34,7 +35,7 @@ pub fn bekker_wheel_n(
     let l0 = z * (FRAC_PI_4 - phi / 2.0).tan().powi(2);
     let front = width_m * (alpha + phi).sin() / (2.0 * alpha.sin() * phi.cos())
         * (2.0 * z * c * kc + gamma * z * z * kgamma);
-    let phi_deg = phi.to_degrees();
+    let phi_deg = deg_from_rad(phi);
     front
         + PI * l0.powi(3) * gamma * (90.0 - phi_deg) / 540.0
         + PI * c * l0 * l0 / 180.0

@@ -87,8 +87,9 @@ pub(super) fn run_dynamic(args: &Args) -> anyhow::Result<ExitCode> {
             "--dynamic runs a single pass with exit angle 0; drop --passes and --exit-angle-deg"
         )));
     }
-    let slip_angle_rad = testbed::check_slip_angle(args.slip_angle_deg.to_radians())
-        .map_err(|e| bad(anyhow::Error::from(e).context("--slip-angle-deg")))?;
+    let slip_angle_rad =
+        testbed::check_slip_angle(roverdyn_units::rad_from_deg(args.slip_angle_deg))
+            .map_err(|e| bad(anyhow::Error::from(e).context("--slip-angle-deg")))?;
     let (model, soil_name) = rig_model(args).map_err(bad)?;
     let mut rig = DynamicTestbed::with_model(args.radius_m, args.width_m, args.load_n, model);
     rig.slip_angle_rad = slip_angle_rad;
@@ -122,7 +123,7 @@ pub(super) fn run_dynamic(args: &Args) -> anyhow::Result<ExitCode> {
                 p.slip_target,
                 p.slip,
                 p.sinkage_m,
-                p.entry_angle_rad.to_degrees(),
+                roverdyn_units::deg_from_rad(p.entry_angle_rad),
                 p.drawbar_pull_n,
                 p.torque_nm,
                 p.lateral_force_n,

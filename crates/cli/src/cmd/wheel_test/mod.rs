@@ -167,8 +167,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.dynamic {
         return run_dynamic(&args);
     }
-    let slip_angle_rad = testbed::check_slip_angle(args.slip_angle_deg.to_radians())
-        .map_err(|e| bad(anyhow::Error::from(e).context("--slip-angle-deg")))?;
+    let slip_angle_rad =
+        testbed::check_slip_angle(roverdyn_units::rad_from_deg(args.slip_angle_deg))
+            .map_err(|e| bad(anyhow::Error::from(e).context("--slip-angle-deg")))?;
     let soil = resolve_soil(&args).map_err(bad)?;
     let options = wong_reece_options(&args).map_err(bad)?;
     check_density(&args, &soil).map_err(bad)?;
@@ -176,7 +177,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let wheel = WongReeceWheel {
         radius_m: args.radius_m,
         width_m: args.width_m,
-        exit_angle_rad: args.exit_angle_deg.to_radians(),
+        exit_angle_rad: roverdyn_units::rad_from_deg(args.exit_angle_deg),
         c1,
         c2,
         grousers: options.grousers,
@@ -250,7 +251,7 @@ fn print_gradeability(args: &Args, model: &WongReece, soil: &Soil) -> anyhow::Re
             "{}",
             serde_json::json!({
                 "gradeability_rad": g.slope_rad,
-                "gradeability_deg": g.slope_rad.to_degrees(),
+                "gradeability_deg": roverdyn_units::deg_from_rad(g.slope_rad),
                 "slip": g.slip,
                 "drawbar_pull_n": g.drawbar_pull_n,
                 "normal_load_n": g.normal_load_n,
@@ -262,7 +263,7 @@ fn print_gradeability(args: &Args, model: &WongReece, soil: &Soil) -> anyhow::Re
              at slip {:.3}, normal load {:.3} N); assumes every wheel carries this load",
             args.load_n,
             soil.name,
-            g.slope_rad.to_degrees(),
+            roverdyn_units::deg_from_rad(g.slope_rad),
             g.drawbar_pull_n,
             g.slip,
             g.normal_load_n

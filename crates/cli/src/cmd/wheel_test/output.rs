@@ -87,7 +87,7 @@ pub(super) fn print_table(
             "{:>8.3} {:>11.5} {:>12.3} {:>14.3} {:>11.4} {:>11.3} {:>13.3} {:>15.3}",
             p.slip,
             p.sinkage_m,
-            p.entry_angle_rad.to_degrees(),
+            roverdyn_units::deg_from_rad(p.entry_angle_rad),
             p.drawbar_pull_n,
             p.torque_nm,
             p.thrust_n,

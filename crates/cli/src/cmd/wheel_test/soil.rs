@@ -90,7 +90,7 @@ pub(super) fn resolve_soil(args: &Args) -> anyhow::Result<Soil> {
         friction_angle_deg: pick(
             "friction-angle-deg",
             args.friction_angle_deg,
-            b.map(|s| s.friction_angle_rad.to_degrees()),
+            b.map(|s| roverdyn_units::deg_from_rad(s.friction_angle_rad)),
         )?,
         shear_modulus_m: pick(
             "shear-modulus-m",
