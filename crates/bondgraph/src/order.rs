@@ -9,7 +9,7 @@
 //! 2012, §5.3; Borutzky 2010, §5.4 on algebraic loops).
 
 use crate::causal_report::{AlgebraicLoop, CausalReport};
-use crate::graph::{BondGraph, ElementKind};
+use crate::graph::{BondGraph, ElementKind, Modulus, SourceValue};
 use crate::ids::{BondId, ElementId};
 use crate::signal::SignalRef;
 
@@ -92,8 +92,6 @@ pub(crate) struct Equation {
     pub producer: Producer,
 }
 
-type NodeOf = fn(BondId) -> usize;
-
 /// The node of a bond's effort, flow, or a block output.
 fn effort_node(b: BondId) -> usize {
     2 * b.0
@@ -117,278 +115,301 @@ fn signal_deps(g: &BondGraph, s: &SignalRef, deps: &mut Vec<usize>) {
 /// Builds every node's equation from the causality. Nodes no element produces (which a
 /// conflict-free causality never leaves) stay `None`.
 pub(crate) fn equations(g: &BondGraph, c: &CausalReport) -> Vec<Option<Equation>> {
-    let nb = g.bonds().len();
-    let n = g.n_vars();
-    let mut eqs: Vec<Option<Equation>> = vec![None; 2 * nb + g.blocks().len()];
-    let e_off = |b: BondId| g.offset(b);
-    let f_off = |b: BondId| n + g.offset(b);
-    for (i, el) in g.elements().iter().enumerate() {
+    let mut eqs = Equations {
+        g,
+        c,
+        eqs: vec![None; 2 * g.bonds().len() + g.blocks().len()],
+    };
+    for i in 0..g.elements().len() {
+        eqs.element(i);
+    }
+    for k in 0..g.blocks().len() {
+        eqs.block(k);
+    }
+    eqs.eqs
+}
+
+/// A bond variable: its effort or its flow.
+#[derive(Clone, Copy)]
+enum Var {
+    Effort,
+    Flow,
+}
+
+impl Var {
+    fn node(self, b: BondId) -> usize {
+        match self {
+            Var::Effort => effort_node(b),
+            Var::Flow => flow_node(b),
+        }
+    }
+}
+
+/// The equations of a graph while they are built, one slot per node.
+struct Equations<'a> {
+    g: &'a BondGraph,
+    c: &'a CausalReport,
+    eqs: Vec<Option<Equation>>,
+}
+
+impl Equations<'_> {
+    /// Where a bond variable sits in the flat buffer: efforts first, then flows.
+    fn off(&self, var: Var, b: BondId) -> usize {
+        match var {
+            Var::Effort => self.g.offset(b),
+            Var::Flow => self.g.n_vars() + self.g.offset(b),
+        }
+    }
+
+    fn put(&mut self, elem: usize, node: usize, op: Option<Op>, deps: Vec<usize>) {
+        self.eqs[node] = Some(Equation {
+            op,
+            deps,
+            producer: Producer::Element(elem),
+        });
+    }
+
+    /// The equations an element produces, by its kind.
+    fn element(&mut self, i: usize) {
+        let g = self.g;
         let id = ElementId(i);
-        let bonds = g.bonds_of(id);
-        let mut put = |node: usize, op: Option<Op>, deps: Vec<usize>| {
-            eqs[node] = Some(Equation {
-                op,
-                deps,
-                producer: Producer::Element(i),
-            });
-        };
-        match &el.kind {
-            ElementKind::Se(v) | ElementKind::Sf(v) => {
-                let b = bonds[0];
-                let mut deps = Vec::new();
-                if let crate::graph::SourceValue::Signals(sigs) = v {
-                    sigs.iter().for_each(|s| signal_deps(g, s, &mut deps));
-                }
-                if matches!(el.kind, ElementKind::Se(_)) {
-                    put(
-                        effort_node(b),
-                        Some(Op::SourceEffort {
-                            elem: i,
-                            dst: e_off(b),
-                        }),
-                        deps,
-                    );
-                } else {
-                    put(
-                        flow_node(b),
-                        Some(Op::SourceFlow {
-                            elem: i,
-                            dst: f_off(b),
-                        }),
-                        deps,
-                    );
-                }
-            }
-            ElementKind::Port(_) => {
-                let b = bonds[0];
-                let input = g.port_input_offset(id).unwrap_or(0);
-                let len = g.bond(b).dim;
-                if c.effort_into(b, id) {
-                    put(
-                        flow_node(b),
-                        Some(Op::PortInput {
-                            dst: f_off(b),
-                            input,
-                            len,
-                        }),
-                        vec![],
-                    );
-                } else {
-                    put(
-                        effort_node(b),
-                        Some(Op::PortInput {
-                            dst: e_off(b),
-                            input,
-                            len,
-                        }),
-                        vec![],
-                    );
-                }
-            }
-            ElementKind::C { .. } => {
-                let b = bonds[0];
-                if c.effort_into(b, id) {
-                    put(flow_node(b), None, vec![effort_node(b)]);
-                } else {
-                    put(
-                        effort_node(b),
-                        Some(Op::CEffort {
-                            elem: i,
-                            dst: e_off(b),
-                        }),
-                        vec![],
-                    );
-                }
-            }
-            ElementKind::I { .. } => {
-                let b = bonds[0];
-                if c.effort_into(b, id) {
-                    let sign = g.sign_into(b, id);
-                    put(
-                        flow_node(b),
-                        Some(Op::IFlow {
-                            elem: i,
-                            dst: f_off(b),
-                            sign,
-                        }),
-                        vec![],
-                    );
-                } else {
-                    put(effort_node(b), None, vec![flow_node(b)]);
-                }
-            }
-            ElementKind::R(_) => {
-                let b = bonds[0];
-                let sign = g.sign_into(b, id);
-                if c.effort_into(b, id) {
-                    let op = Op::RFlow {
-                        elem: i,
-                        dst: f_off(b),
-                        src: e_off(b),
-                        sign,
-                    };
-                    put(flow_node(b), Some(op), vec![effort_node(b)]);
-                } else {
-                    let op = Op::REffort {
-                        elem: i,
-                        dst: e_off(b),
-                        src: f_off(b),
-                        sign,
-                    };
-                    put(effort_node(b), Some(op), vec![flow_node(b)]);
-                }
-            }
-            ElementKind::Zero | ElementKind::One => {
-                let zero = matches!(el.kind, ElementKind::Zero);
-                // The strong bond brings the common variable in.
-                let strong = bonds
-                    .iter()
-                    .copied()
-                    .find(|b| c.effort_into(*b, id) == zero);
-                let Some(s) = strong else { continue };
-                let len = g.bond(s).dim;
-                let (common, balance): (NodeOf, NodeOf) = if zero {
-                    (effort_node, flow_node)
-                } else {
-                    (flow_node, effort_node)
-                };
-                let (c_off, b_off): (&dyn Fn(BondId) -> usize, &dyn Fn(BondId) -> usize) = if zero {
-                    (&e_off, &f_off)
-                } else {
-                    (&f_off, &e_off)
-                };
-                let s_s = g.sign_into(s, id);
-                let mut terms = Vec::new();
-                let mut deps = Vec::new();
-                for &b in bonds.iter().filter(|b| **b != s) {
-                    put(
-                        common(b),
-                        Some(Op::Copy {
-                            dst: c_off(b),
-                            src: c_off(s),
-                            len,
-                        }),
-                        vec![common(s)],
-                    );
-                    // Σ s_i x_i = 0  ⇒  x_s = −s_s Σ_{i≠s} s_i x_i  (s_s = ±1).
-                    terms.push((b_off(b), -s_s * g.sign_into(b, id)));
-                    deps.push(balance(b));
-                }
-                put(
-                    balance(s),
-                    Some(Op::Sum {
-                        dst: b_off(s),
-                        len,
-                        terms,
-                    }),
-                    deps,
-                );
-            }
+        match &g.element(id).kind {
+            ElementKind::Se(v) => self.source(i, v, Var::Effort),
+            ElementKind::Sf(v) => self.source(i, v, Var::Flow),
+            ElementKind::Port(_) => self.port(i),
+            ElementKind::C { .. } => self.capacitor(i),
+            ElementKind::I { .. } => self.inertia(i),
+            ElementKind::R(_) => self.resistor(i),
+            ElementKind::Zero => self.junction(i, Var::Effort),
+            ElementKind::One => self.junction(i, Var::Flow),
             ElementKind::Tf(_) | ElementKind::Gy(_) | ElementKind::Switch { .. } => {
-                let (b1, b2) = g.two_port(id);
-                let mut mod_deps = Vec::new();
-                match &el.kind {
-                    ElementKind::Tf(m) | ElementKind::Gy(m) => match m {
-                        crate::graph::Modulus::Signal(s) => signal_deps(g, s, &mut mod_deps),
-                        crate::graph::Modulus::MatrixFn { inputs, .. } => {
-                            inputs.iter().for_each(|s| signal_deps(g, s, &mut mod_deps))
-                        }
-                        _ => {}
-                    },
-                    ElementKind::Switch { closed } => signal_deps(g, closed, &mut mod_deps),
-                    _ => {}
-                }
-                let with = |mut d: Vec<usize>| {
-                    d.extend_from_slice(&mod_deps);
-                    d
-                };
-                let gy = matches!(el.kind, ElementKind::Gy(_));
-                // "Forward" causality: the element receives the flow of port 1.
-                let forward = !c.effort_into(b1, id);
-                use TwoPortMode::*;
-                let (out1, out2) = match (gy, forward) {
-                    // TF: f₂ = M f₁, e₁ = Mᵀ e₂.
-                    (false, true) => (
-                        (
-                            effort_node(b1),
-                            e_off(b1),
-                            e_off(b2),
-                            effort_node(b2),
-                            Transpose,
-                        ),
-                        (flow_node(b2), f_off(b2), f_off(b1), flow_node(b1), Forward),
-                    ),
-                    // TF inverse: e₂ = M⁻ᵀ e₁, f₁ = M⁻¹ f₂.
-                    (false, false) => (
-                        (flow_node(b1), f_off(b1), f_off(b2), flow_node(b2), Inverse),
-                        (
-                            effort_node(b2),
-                            e_off(b2),
-                            e_off(b1),
-                            effort_node(b1),
-                            InverseTranspose,
-                        ),
-                    ),
-                    // GY: e₂ = G f₁, e₁ = Gᵀ f₂.
-                    (true, true) => (
-                        (
-                            effort_node(b1),
-                            e_off(b1),
-                            f_off(b2),
-                            flow_node(b2),
-                            Transpose,
-                        ),
-                        (
-                            effort_node(b2),
-                            e_off(b2),
-                            f_off(b1),
-                            flow_node(b1),
-                            Forward,
-                        ),
-                    ),
-                    // GY inverse: f₂ = G⁻ᵀ e₁, f₁ = G⁻¹ e₂.
-                    (true, false) => (
-                        (
-                            flow_node(b1),
-                            f_off(b1),
-                            e_off(b2),
-                            effort_node(b2),
-                            Inverse,
-                        ),
-                        (
-                            flow_node(b2),
-                            f_off(b2),
-                            e_off(b1),
-                            effort_node(b1),
-                            InverseTranspose,
-                        ),
-                    ),
-                };
-                for (node, dst, src, dep, mode) in [out1, out2] {
-                    let op = Op::TwoPort {
-                        elem: i,
-                        dst,
-                        src,
-                        mode,
-                    };
-                    put(node, Some(op), with(vec![dep]));
-                }
+                self.two_port(i)
             }
         }
     }
-    for (k, (_, block)) in g.blocks().iter().enumerate() {
+
+    /// A source gives its variable, reading its signals if it is modulated.
+    fn source(&mut self, i: usize, value: &SourceValue, var: Var) {
+        let g = self.g;
+        let b = g.bonds_of(ElementId(i))[0];
         let mut deps = Vec::new();
-        block
+        if let SourceValue::Signals(sigs) = value {
+            sigs.iter().for_each(|s| signal_deps(g, s, &mut deps));
+        }
+        let dst = self.off(var, b);
+        let op = match var {
+            Var::Effort => Op::SourceEffort { elem: i, dst },
+            Var::Flow => Op::SourceFlow { elem: i, dst },
+        };
+        self.put(i, var.node(b), Some(op), deps);
+    }
+
+    /// A port copies its imposed variable from `u`: the flow if the stroke is at the port,
+    /// the effort otherwise.
+    fn port(&mut self, i: usize) {
+        let g = self.g;
+        let id = ElementId(i);
+        let b = g.bonds_of(id)[0];
+        let input = g.port_input_offset(id).unwrap_or(0);
+        let len = g.bond(b).dim;
+        let var = if self.c.effort_into(b, id) {
+            Var::Flow
+        } else {
+            Var::Effort
+        };
+        let dst = self.off(var, b);
+        self.put(
+            i,
+            var.node(b),
+            Some(Op::PortInput { dst, input, len }),
+            vec![],
+        );
+    }
+
+    /// A C in integral causality gives its effort `e = Φ(q)`; in derivative causality it
+    /// would need its flow from the effort, which explicit equations cannot give.
+    fn capacitor(&mut self, i: usize) {
+        let id = ElementId(i);
+        let b = self.g.bonds_of(id)[0];
+        if self.c.effort_into(b, id) {
+            self.put(i, flow_node(b), None, vec![effort_node(b)]);
+        } else {
+            let dst = self.off(Var::Effort, b);
+            self.put(
+                i,
+                effort_node(b),
+                Some(Op::CEffort { elem: i, dst }),
+                vec![],
+            );
+        }
+    }
+
+    /// An I in integral causality gives its flow `f = Φ(p)`; in derivative causality it would
+    /// need its effort from the flow.
+    fn inertia(&mut self, i: usize) {
+        let id = ElementId(i);
+        let b = self.g.bonds_of(id)[0];
+        if self.c.effort_into(b, id) {
+            let sign = self.g.sign_into(b, id);
+            let dst = self.off(Var::Flow, b);
+            self.put(
+                i,
+                flow_node(b),
+                Some(Op::IFlow { elem: i, dst, sign }),
+                vec![],
+            );
+        } else {
+            self.put(i, effort_node(b), None, vec![flow_node(b)]);
+        }
+    }
+
+    /// An R in conductance causality (effort in) gives its flow, otherwise its effort.
+    fn resistor(&mut self, i: usize) {
+        let id = ElementId(i);
+        let b = self.g.bonds_of(id)[0];
+        let sign = self.g.sign_into(b, id);
+        let (e, f) = (self.off(Var::Effort, b), self.off(Var::Flow, b));
+        if self.c.effort_into(b, id) {
+            let op = Op::RFlow {
+                elem: i,
+                dst: f,
+                src: e,
+                sign,
+            };
+            self.put(i, flow_node(b), Some(op), vec![effort_node(b)]);
+        } else {
+            let op = Op::REffort {
+                elem: i,
+                dst: e,
+                src: f,
+                sign,
+            };
+            self.put(i, effort_node(b), Some(op), vec![flow_node(b)]);
+        }
+    }
+
+    /// A junction with `common` the variable its bonds share (the effort at a 0, the flow at a
+    /// 1): the strong bond brings it in and every other bond copies it; the strong bond's
+    /// other variable balances the rest.
+    fn junction(&mut self, i: usize, common: Var) {
+        let (g, c) = (self.g, self.c);
+        let id = ElementId(i);
+        let bonds = g.bonds_of(id);
+        let zero = matches!(common, Var::Effort);
+        let strong = bonds
+            .iter()
+            .copied()
+            .find(|b| c.effort_into(*b, id) == zero);
+        let Some(s) = strong else { return };
+        let balance = if zero { Var::Flow } else { Var::Effort };
+        let len = g.bond(s).dim;
+        let s_s = g.sign_into(s, id);
+        let mut terms = Vec::new();
+        let mut deps = Vec::new();
+        for &b in bonds.iter().filter(|b| **b != s) {
+            let copy = Op::Copy {
+                dst: self.off(common, b),
+                src: self.off(common, s),
+                len,
+            };
+            self.put(i, common.node(b), Some(copy), vec![common.node(s)]);
+            // Σ s_i x_i = 0  ⇒  x_s = −s_s Σ_{i≠s} s_i x_i  (s_s = ±1).
+            terms.push((self.off(balance, b), -s_s * g.sign_into(b, id)));
+            deps.push(balance.node(b));
+        }
+        let dst = self.off(balance, s);
+        self.put(i, balance.node(s), Some(Op::Sum { dst, len, terms }), deps);
+    }
+
+    /// A TF, GY or switch gives one variable at each port, from the other port's conjugate
+    /// variable and the signals of its modulus.
+    fn two_port(&mut self, i: usize) {
+        let g = self.g;
+        let id = ElementId(i);
+        let kind = &g.element(id).kind;
+        let (b1, b2) = g.two_port(id);
+        let mod_deps = modulus_deps(g, kind);
+        let gy = matches!(kind, ElementKind::Gy(_));
+        // "Forward" causality: the element receives the flow of port 1.
+        let forward = !self.c.effort_into(b1, id);
+        for (out, port, from, mode) in two_port_outputs(gy, forward, b1, b2) {
+            let op = Op::TwoPort {
+                elem: i,
+                dst: self.off(out, port),
+                src: self.off(from, other(port, b1, b2)),
+                mode,
+            };
+            let mut deps = vec![from.node(other(port, b1, b2))];
+            deps.extend_from_slice(&mod_deps);
+            self.put(i, out.node(port), Some(op), deps);
+        }
+    }
+
+    /// A block's output, from the signals it reads.
+    fn block(&mut self, k: usize) {
+        let g = self.g;
+        let mut deps = Vec::new();
+        g.blocks()[k]
+            .1
             .inputs()
             .iter()
             .for_each(|s| signal_deps(g, s, &mut deps));
-        eqs[block_node(g, k)] = Some(Equation {
+        self.eqs[block_node(g, k)] = Some(Equation {
             op: Some(Op::Block { block: k }),
             deps,
             producer: Producer::Block(k),
         });
     }
-    eqs
+}
+
+/// The bond at the other port of a two-port.
+fn other(port: BondId, b1: BondId, b2: BondId) -> BondId {
+    if port == b1 { b2 } else { b1 }
+}
+
+/// The nodes a two-port's modulus (or a switch's state) reads.
+fn modulus_deps(g: &BondGraph, kind: &ElementKind) -> Vec<usize> {
+    let mut deps = Vec::new();
+    match kind {
+        ElementKind::Tf(m) | ElementKind::Gy(m) => match m {
+            Modulus::Signal(s) => signal_deps(g, s, &mut deps),
+            Modulus::MatrixFn { inputs, .. } => {
+                inputs.iter().for_each(|s| signal_deps(g, s, &mut deps))
+            }
+            _ => {}
+        },
+        ElementKind::Switch { closed } => signal_deps(g, closed, &mut deps),
+        _ => {}
+    }
+    deps
+}
+
+/// A two-port's two outputs as (output variable, its port, the input variable read at the
+/// other port, mode), port 1 first.
+fn two_port_outputs(
+    gy: bool,
+    forward: bool,
+    b1: BondId,
+    b2: BondId,
+) -> [(Var, BondId, Var, TwoPortMode); 2] {
+    use TwoPortMode::*;
+    use Var::{Effort, Flow};
+    match (gy, forward) {
+        // TF: f₂ = M f₁, e₁ = Mᵀ e₂.
+        (false, true) => [(Effort, b1, Effort, Transpose), (Flow, b2, Flow, Forward)],
+        // TF inverse: e₂ = M⁻ᵀ e₁, f₁ = M⁻¹ f₂.
+        (false, false) => [
+            (Flow, b1, Flow, Inverse),
+            (Effort, b2, Effort, InverseTranspose),
+        ],
+        // GY: e₂ = G f₁, e₁ = Gᵀ f₂.
+        (true, true) => [(Effort, b1, Flow, Transpose), (Effort, b2, Flow, Forward)],
+        // GY inverse: f₂ = G⁻ᵀ e₁, f₁ = G⁻¹ e₂.
+        (true, false) => [
+            (Flow, b1, Effort, Inverse),
+            (Flow, b2, Effort, InverseTranspose),
+        ],
+    }
 }
 
 /// Tarjan's algorithm over the dependency graph. Returns the nodes in evaluation order
