@@ -514,6 +514,7 @@ fn positive(name: &str, v: f64) -> Result<f64, String> {
     }
 }
 
+/// The element of type `ty` from its table; `names` resolves the signals it reads.
 fn element_kind(t: &toml::Table, ty: &str, names: &Names) -> Result<ElementKind, String> {
     Ok(match ty {
         "Se" => ElementKind::Se(SourceValue::Constant(fields::<SeRaw>(t)?.effort.to_vec())),
@@ -524,137 +525,11 @@ fn element_kind(t: &toml::Table, ty: &str, names: &Names) -> Result<ElementKind,
         "MSf" => ElementKind::Sf(SourceValue::Signals(
             names.signals(&fields::<ModulatedRaw>(t)?.signal)?,
         )),
-        "R" => {
-            let r: RRaw = fields(t)?;
-            let scalar = exactly_one(vec![
-                ("resistance_ohm", r.resistance_ohm),
-                ("damping_n_s_per_m", r.damping_n_s_per_m),
-                ("damping_n_m_s_per_rad", r.damping_n_m_s_per_rad),
-                ("resistance", r.resistance),
-            ]);
-            let none = no_scalar(&r_names(&r));
-            match (r.law, r.matrix, scalar) {
-                (Some(law), None, Err(_)) if none => ElementKind::R(Law::Scalar(law)),
-                (None, Some(m), Err(_)) if none => ElementKind::R(Law::matrix(matrix(&m)?)),
-                (None, None, Ok((name, v))) => {
-                    if !(v >= 0.0 && v.is_finite()) {
-                        return Err(format!("{name} must be >= 0, got {v}"));
-                    }
-                    ElementKind::R(Law::linear(v))
-                }
-                _ => {
-                    return Err("needs exactly one of resistance_ohm, damping_n_s_per_m, \
-                         damping_n_m_s_per_rad, resistance, law, matrix"
-                        .into());
-                }
-            }
-        }
-        "C" => {
-            let c: CRaw = fields(t)?;
-            let (law, dim) = storage_law(
-                vec![
-                    (
-                        "capacitance_f",
-                        c.capacitance_f
-                            .map(|v| positive("capacitance_f", v).map(|v| 1.0 / v)),
-                    ),
-                    (
-                        "stiffness_n_per_m",
-                        c.stiffness_n_per_m
-                            .map(|v| positive("stiffness_n_per_m", v)),
-                    ),
-                    (
-                        "stiffness_n_m_per_rad",
-                        c.stiffness_n_m_per_rad
-                            .map(|v| positive("stiffness_n_m_per_rad", v)),
-                    ),
-                    ("stiffness", c.stiffness.map(|v| positive("stiffness", v))),
-                ],
-                c.law,
-                c.stiffness_matrix.as_deref(),
-                "stiffness_matrix",
-                false,
-            )?;
-            ElementKind::C {
-                law,
-                initial: initial(c.initial_state, dim),
-            }
-        }
-        "I" => {
-            let i: IRaw = fields(t)?;
-            let (law, dim) = storage_law(
-                vec![
-                    (
-                        "inductance_h",
-                        i.inductance_h
-                            .map(|v| positive("inductance_h", v).map(|v| 1.0 / v)),
-                    ),
-                    (
-                        "mass_kg",
-                        i.mass_kg.map(|v| positive("mass_kg", v).map(|v| 1.0 / v)),
-                    ),
-                    (
-                        "inertia_kg_m2",
-                        i.inertia_kg_m2
-                            .map(|v| positive("inertia_kg_m2", v).map(|v| 1.0 / v)),
-                    ),
-                    (
-                        "inertance",
-                        i.inertance
-                            .map(|v| positive("inertance", v).map(|v| 1.0 / v)),
-                    ),
-                ],
-                i.law,
-                i.mass_matrix.as_deref(),
-                "mass_matrix",
-                true,
-            )?;
-            ElementKind::I {
-                law,
-                initial: initial(i.initial_state, dim),
-            }
-        }
-        "TF" | "GY" => {
-            let (ratio, m) = if ty == "TF" {
-                let r: TfRaw = fields(t)?;
-                (vec![("ratio", r.ratio)], r.matrix)
-            } else {
-                let r: GyRaw = fields(t)?;
-                (
-                    vec![
-                        ("ratio", r.ratio),
-                        ("torque_constant_n_m_per_a", r.torque_constant_n_m_per_a),
-                    ],
-                    r.matrix,
-                )
-            };
-            let modulus = match m {
-                Some(rows) => {
-                    if ratio.iter().any(|(_, v)| v.is_some()) {
-                        return Err("give either a matrix or a ratio, not both".into());
-                    }
-                    Modulus::Matrix(matrix(&rows)?)
-                }
-                None => Modulus::Constant(exactly_one(ratio)?.1),
-            };
-            if ty == "TF" {
-                ElementKind::Tf(modulus)
-            } else {
-                ElementKind::Gy(modulus)
-            }
-        }
-        "MTF" | "MGY" => {
-            let s = names.signals(&fields::<ModulatedRaw>(t)?.signal)?;
-            if s.len() != 1 {
-                return Err("a modulated two-port takes one scalar signal".into());
-            }
-            let modulus = Modulus::Signal(s[0]);
-            if ty == "MTF" {
-                ElementKind::Tf(modulus)
-            } else {
-                ElementKind::Gy(modulus)
-            }
-        }
+        "R" => resistor(t)?,
+        "C" => capacitor(t)?,
+        "I" => inertia(t)?,
+        "TF" | "GY" => two_port(t, ty)?,
+        "MTF" | "MGY" => modulated_two_port(t, ty, names)?,
         "0" | "zero" => {
             fields::<Empty>(t)?;
             ElementKind::Zero
@@ -666,21 +541,165 @@ fn element_kind(t: &toml::Table, ty: &str, names: &Names) -> Result<ElementKind,
         "switch" => ElementKind::Switch {
             closed: names.signal(&fields::<SwitchRaw>(t)?.closed)?,
         },
-        "port" => match fields::<PortRaw>(t)?.causality.as_str() {
-            "flow_in" => ElementKind::Port(PortCausality::FlowIn),
-            "effort_in" => ElementKind::Port(PortCausality::EffortIn),
-            other => {
-                return Err(format!(
-                    "causality must be \"flow_in\" or \"effort_in\", got \"{other}\""
-                ));
-            }
-        },
+        "port" => port(t)?,
         other => {
             return Err(format!(
                 "unknown element type '{other}' (expected one of {ELEMENT_TYPES})"
             ));
         }
     })
+}
+
+/// An R: one scalar (named for its domain), a law, or a damping matrix.
+fn resistor(t: &toml::Table) -> Result<ElementKind, String> {
+    let r: RRaw = fields(t)?;
+    let scalar = exactly_one(vec![
+        ("resistance_ohm", r.resistance_ohm),
+        ("damping_n_s_per_m", r.damping_n_s_per_m),
+        ("damping_n_m_s_per_rad", r.damping_n_m_s_per_rad),
+        ("resistance", r.resistance),
+    ]);
+    let none = no_scalar(&r_names(&r));
+    Ok(match (r.law, r.matrix, scalar) {
+        (Some(law), None, Err(_)) if none => ElementKind::R(Law::Scalar(law)),
+        (None, Some(m), Err(_)) if none => ElementKind::R(Law::matrix(matrix(&m)?)),
+        (None, None, Ok((name, v))) => {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(format!("{name} must be >= 0, got {v}"));
+            }
+            ElementKind::R(Law::linear(v))
+        }
+        _ => {
+            return Err("needs exactly one of resistance_ohm, damping_n_s_per_m, \
+                 damping_n_m_s_per_rad, resistance, law, matrix"
+                .into());
+        }
+    })
+}
+
+/// A C: a capacitance or stiffness (named for its domain), a law, or a stiffness matrix.
+fn capacitor(t: &toml::Table) -> Result<ElementKind, String> {
+    let c: CRaw = fields(t)?;
+    let (law, dim) = storage_law(
+        vec![
+            (
+                "capacitance_f",
+                c.capacitance_f
+                    .map(|v| positive("capacitance_f", v).map(|v| 1.0 / v)),
+            ),
+            (
+                "stiffness_n_per_m",
+                c.stiffness_n_per_m
+                    .map(|v| positive("stiffness_n_per_m", v)),
+            ),
+            (
+                "stiffness_n_m_per_rad",
+                c.stiffness_n_m_per_rad
+                    .map(|v| positive("stiffness_n_m_per_rad", v)),
+            ),
+            ("stiffness", c.stiffness.map(|v| positive("stiffness", v))),
+        ],
+        c.law,
+        c.stiffness_matrix.as_deref(),
+        "stiffness_matrix",
+        false,
+    )?;
+    Ok(ElementKind::C {
+        law,
+        initial: initial(c.initial_state, dim),
+    })
+}
+
+/// An I: an inductance, mass, inertia or inertance, a law, or a mass matrix.
+fn inertia(t: &toml::Table) -> Result<ElementKind, String> {
+    let i: IRaw = fields(t)?;
+    let (law, dim) = storage_law(
+        vec![
+            (
+                "inductance_h",
+                i.inductance_h
+                    .map(|v| positive("inductance_h", v).map(|v| 1.0 / v)),
+            ),
+            (
+                "mass_kg",
+                i.mass_kg.map(|v| positive("mass_kg", v).map(|v| 1.0 / v)),
+            ),
+            (
+                "inertia_kg_m2",
+                i.inertia_kg_m2
+                    .map(|v| positive("inertia_kg_m2", v).map(|v| 1.0 / v)),
+            ),
+            (
+                "inertance",
+                i.inertance
+                    .map(|v| positive("inertance", v).map(|v| 1.0 / v)),
+            ),
+        ],
+        i.law,
+        i.mass_matrix.as_deref(),
+        "mass_matrix",
+        true,
+    )?;
+    Ok(ElementKind::I {
+        law,
+        initial: initial(i.initial_state, dim),
+    })
+}
+
+/// A TF or GY with a constant modulus: a ratio (or a torque constant) or a matrix.
+fn two_port(t: &toml::Table, ty: &str) -> Result<ElementKind, String> {
+    let (ratio, m) = if ty == "TF" {
+        let r: TfRaw = fields(t)?;
+        (vec![("ratio", r.ratio)], r.matrix)
+    } else {
+        let r: GyRaw = fields(t)?;
+        (
+            vec![
+                ("ratio", r.ratio),
+                ("torque_constant_n_m_per_a", r.torque_constant_n_m_per_a),
+            ],
+            r.matrix,
+        )
+    };
+    let modulus = match m {
+        Some(rows) => {
+            if ratio.iter().any(|(_, v)| v.is_some()) {
+                return Err("give either a matrix or a ratio, not both".into());
+            }
+            Modulus::Matrix(matrix(&rows)?)
+        }
+        None => Modulus::Constant(exactly_one(ratio)?.1),
+    };
+    Ok(if ty == "TF" {
+        ElementKind::Tf(modulus)
+    } else {
+        ElementKind::Gy(modulus)
+    })
+}
+
+/// An MTF or MGY, modulated by one scalar signal.
+fn modulated_two_port(t: &toml::Table, ty: &str, names: &Names) -> Result<ElementKind, String> {
+    let s = names.signals(&fields::<ModulatedRaw>(t)?.signal)?;
+    if s.len() != 1 {
+        return Err("a modulated two-port takes one scalar signal".into());
+    }
+    let modulus = Modulus::Signal(s[0]);
+    Ok(if ty == "MTF" {
+        ElementKind::Tf(modulus)
+    } else {
+        ElementKind::Gy(modulus)
+    })
+}
+
+/// A port to an external component, with the causality it imposes.
+fn port(t: &toml::Table) -> Result<ElementKind, String> {
+    match fields::<PortRaw>(t)?.causality.as_str() {
+        "flow_in" => Ok(ElementKind::Port(PortCausality::FlowIn)),
+        "effort_in" => Ok(ElementKind::Port(PortCausality::EffortIn)),
+        other => Err(format!(
+            "causality must be \"flow_in\" or \"effort_in\", got \"{other}\""
+        )),
+    }
 }
 
 fn r_names(r: &RRaw) -> [Option<f64>; 4] {
