@@ -59,6 +59,7 @@ mod crba;
 mod energy;
 mod error;
 mod forward_dynamics;
+mod ids;
 mod jacobian;
 mod joint;
 mod kinematics;
@@ -83,13 +84,14 @@ pub use error::{BuildError, DynamicsError};
 pub use forward_dynamics::{
     cholesky_forward_dynamics, forward_dynamics, forward_dynamics_after_kinematics,
 };
+pub use ids::{BodyId, JointId, LoopId};
 pub use jacobian::{add_frame_generalised_force, frame_jacobian, point_jacobian};
 pub use joint::{JointKind, JointSpec, JointStop};
 pub use kinematics::{forward_kinematics, forward_velocities};
 pub use loop_constraints::{ConstraintViolation, loop_wrench};
 pub use loops::{LoopKind, LoopSpec};
 pub use manifold::{config_rate, dexp_inv, retract};
-pub use model::{Baumgarte, BodyId, Joint, JointId, LoopId, Model};
+pub use model::{Baumgarte, Joint, Model};
 pub use passive::{PassivePower, passive_forces, stop_energy, stop_force, stops_potential_energy};
 pub use ports::{
     Expressed, ExternalWrench, FramePort, JointPortReading, PowerBalance, frame_port_power,

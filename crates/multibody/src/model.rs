@@ -5,19 +5,6 @@ use roverdyn_spatial::{Pose, SpatialInertia};
 
 use crate::{JointKind, JointStop, LoopSpec};
 
-/// Index of a body. In a built [`Model`], body `i`'s inbound joint is joint `i`, and every
-/// body's parent has a smaller index.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct BodyId(pub usize);
-
-/// Index of a joint. In a built [`Model`], joint `i` moves body `i`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct JointId(pub usize);
-
-/// Index of a loop closure.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct LoopId(pub usize);
-
 /// Sentinel for "no parent degree of freedom" in the DoF tree.
 pub(crate) const NO_DOF: usize = usize::MAX;
 
