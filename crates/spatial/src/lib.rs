@@ -18,6 +18,7 @@
 //! - `exp`/`log` on SE(3); `so3_exp`, `so3_log`, `so3_left_jacobian`, `so3_left_jacobian_inv`,
 //!   `so3_dexp_inv` on SO(3); `skew`.
 
+mod duality;
 mod inertia;
 mod pose;
 mod se3;

@@ -1,6 +1,6 @@
 //! Twists: elements of se(3), stored `[ω; v]`.
 
-use crate::{Wrench, skew};
+use crate::skew;
 use nalgebra::{Matrix6, Vector3, Vector6};
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
@@ -42,16 +42,6 @@ impl Twist {
         let (w1, v1) = (self.angular(), self.linear());
         let (w2, v2) = (other.angular(), other.linear());
         Twist::new(w1.cross(&w2), w1.cross(&v2) + v1.cross(&w2))
-    }
-
-    /// The dual action on wrenches, `ad*(V) F = −ad(V)ᵀ F = [ω × τ + v × f; ω × f]`
-    /// (Featherstone's force cross product `V ×* F`). With it the Newton–Euler equation of a rigid
-    /// body reads `F = I A + V ×* (I V)`, and `power(ad*(V) F, W) = −power(F, ad(V) W)`.
-    #[inline]
-    pub fn ad_star(&self, f: &Wrench) -> Wrench {
-        let (w, v) = (self.angular(), self.linear());
-        let (t, fl) = (f.torque(), f.force());
-        Wrench::new(w.cross(&t) + v.cross(&fl), w.cross(&fl))
     }
 
     /// The 6×6 matrix of [`Twist::ad`], `[[ω̂, 0], [v̂, ω̂]]`.

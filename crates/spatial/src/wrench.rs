@@ -1,6 +1,5 @@
 //! Wrenches: elements of se(3)*, stored `[τ; f]`.
 
-use crate::Twist;
 use nalgebra::{Vector3, Vector6};
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
@@ -32,14 +31,6 @@ impl Wrench {
     #[inline]
     pub fn force(&self) -> Vector3<f64> {
         Vector3::new(self.0[3], self.0[4], self.0[5])
-    }
-
-    /// The power `τ·ω + f·v` [W] that this wrench delivers to a body moving with `twist`, both
-    /// expressed in the same frame. This is the one pairing of wrenches with twists, and it does
-    /// not depend on the frame.
-    #[inline]
-    pub fn power(&self, twist: &Twist) -> f64 {
-        self.0.dot(&twist.0)
     }
 }
 
