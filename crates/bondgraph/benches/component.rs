@@ -12,7 +12,7 @@ use roverdyn_multibody::{
     JointKind, JointSpec, Model, ModelBuilder, Workspace, forward_kinematics, forward_velocities,
 };
 use roverdyn_spatial::{Pose, SpatialInertia};
-use roverdyn_system::{Component, MechanismView, PortEfforts};
+use roverdyn_system::{Component, ComponentStates, MechanismView, PortEfforts, TerrainState};
 use std::hint::black_box;
 
 fn drivetrain() -> (System, Vec<String>) {
@@ -105,6 +105,7 @@ fn bench(c: &mut Criterion) {
     let states: Vec<f64> = (0..n).map(|i| 1e-3 * i as f64).collect();
     let mut rates = vec![0.0; n];
     let mut efforts = PortEfforts::new(model.nv());
+    let terrain = TerrainState::default();
     println!(
         "rover drivetrain component: {} ports, {n} states",
         comp.ports().len()
@@ -114,7 +115,11 @@ fn bench(c: &mut Criterion) {
             efforts.clear();
             let p = comp.evaluate(
                 black_box(&view),
-                black_box(&states),
+                black_box(ComponentStates {
+                    continuous: &states,
+                    discrete: &[],
+                    terrain: &terrain,
+                }),
                 &mut rates,
                 &mut efforts,
             );

@@ -32,7 +32,9 @@ use crate::error::EvalError;
 use crate::graph::{BlockId, BondGraph, BondId, ElementId, ElementKind, PortCausality};
 use crate::system::{System, Workspace};
 use roverdyn_multibody::Model;
-use roverdyn_system::{Component, ComponentPower, Gives, MechanismView, PortEfforts, PortUse};
+use roverdyn_system::{
+    Component, ComponentPower, ComponentStates, Gives, MechanismView, PortEfforts, PortUse,
+};
 use std::cell::RefCell;
 
 /// A connection or output that does not fit the bond graph or the mechanism. `path` names the
@@ -483,12 +485,12 @@ impl Component for BondGraphComponent {
     fn evaluate(
         &mut self,
         view: &MechanismView<'_>,
-        states: &[f64],
+        states: ComponentStates<'_>,
         rates: &mut [f64],
         efforts: &mut PortEfforts,
     ) -> ComponentPower {
         let s = self.scratch.get_mut();
-        match Self::run(&self.system, &self.links, s, view, states) {
+        match Self::run(&self.system, &self.links, s, view, states.continuous) {
             Ok(power) => {
                 rates.copy_from_slice(&s.dx[..self.n_states]);
                 for l in &self.links {
@@ -509,9 +511,9 @@ impl Component for BondGraphComponent {
         }
     }
 
-    fn stored_energy(&self, _view: &MechanismView<'_>, states: &[f64]) -> f64 {
+    fn stored_energy(&self, _view: &MechanismView<'_>, states: ComponentStates<'_>) -> f64 {
         // H(x) reads only the storage elements' states, which come first in x.
-        self.system.stored_energy(states)
+        self.system.stored_energy(states.continuous)
     }
 
     fn signal_names(&self) -> Vec<String> {
@@ -526,10 +528,11 @@ impl Component for BondGraphComponent {
         names
     }
 
-    fn signals(&self, view: &MechanismView<'_>, states: &[f64], out: &mut Vec<f64>) {
+    fn signals(&self, view: &MechanismView<'_>, states: ComponentStates<'_>, out: &mut Vec<f64>) {
         let mut s = self.scratch.borrow_mut();
         let n = 3 * self.links.len() + 2 + self.outputs.len();
-        let Ok(power) = Self::run(&self.system, &self.links, &mut s, view, states) else {
+        let Ok(power) = Self::run(&self.system, &self.links, &mut s, view, states.continuous)
+        else {
             out.extend(std::iter::repeat_n(f64::NAN, n));
             return;
         };
@@ -540,7 +543,7 @@ impl Component for BondGraphComponent {
         }
         out.extend([power.supplied_w, power.dissipated_w]);
         for (_, p) in &self.outputs {
-            out.push(self.probe(&s, states, *p));
+            out.push(self.probe(&s, states.continuous, *p));
         }
     }
 }

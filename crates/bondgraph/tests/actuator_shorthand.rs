@@ -71,13 +71,8 @@ fn run(text: &str) -> RunOutcome {
         .and_then(|s| s.build())
         .unwrap_or_else(|e| panic!("{e}"));
     let s = scenario.settings;
-    let settings = RunSettings {
-        duration_s: s.duration_s,
-        dt_s: s.dt_s,
-        integrator: s.integrator_settings(),
-        sample_interval_s: s.sample_interval_s,
-        max_energy_growth: 10.0,
-    };
+    let settings = RunSettings::new(s.duration_s, s.dt_s, s.integrator_settings())
+        .sampled_every(s.sample_interval_s);
     simulate_assembly(
         &scenario.model,
         scenario.components().unwrap(),

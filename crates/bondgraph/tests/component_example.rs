@@ -27,13 +27,8 @@ fn run_with(dt_s: f64, duration_s: f64, edit: impl FnOnce(&mut DrivetrainSpec)) 
     edit(&mut spec);
     let component = build_component(&spec, &scenario.model).unwrap_or_else(|e| panic!("{e}"));
     let s = scenario.settings;
-    let settings = RunSettings {
-        duration_s,
-        dt_s,
-        integrator: s.integrator_settings(),
-        sample_interval_s: s.sample_interval_s,
-        max_energy_growth: 10.0,
-    };
+    let settings = RunSettings::new(duration_s, dt_s, s.integrator_settings())
+        .sampled_every(s.sample_interval_s);
     simulate_assembly(
         &scenario.model,
         vec![Box::new(component)],

@@ -17,13 +17,12 @@ use roverdyn_sim::{RunOutcome, RunSettings, simulate_assembly};
 use roverdyn_spatial::{Pose, SpatialInertia};
 
 fn rk4(duration_s: f64, dt_s: f64, sample_interval_s: f64) -> RunSettings {
-    RunSettings {
+    RunSettings::new(
         duration_s,
         dt_s,
-        integrator: IntegratorSettings::new(IntegratorKind::Rk4),
-        sample_interval_s,
-        max_energy_growth: 10.0,
-    }
+        IntegratorSettings::new(IntegratorKind::Rk4),
+    )
+    .sampled_every(sample_interval_s)
 }
 
 fn column(out: &RunOutcome, name: &str) -> Vec<f64> {

@@ -5,14 +5,14 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{DVector, Matrix3, Vector3};
-use roverdyn_contact::terrain_memory::Footprint;
-use roverdyn_contact::{InteractionModel, TerrainMemory, TrackingMethod, WheelContact};
+use roverdyn_contact::{InteractionModel, TrackingMethod, WheelContact};
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::terrain::{Plane, Sinusoid};
 use roverdyn_geometry::wheel::Sphere;
 use roverdyn_multibody::{self as mb, JointKind, JointSpec, Model, ModelBuilder, Workspace};
 use roverdyn_spatial::{Pose, SpatialInertia};
 use roverdyn_system::{Component, MechanismView, PortEfforts};
+use roverdyn_system::{ComponentStates, ComponentStatesMut, Footprint, RutMap, TerrainState};
 use roverdyn_terramechanics::SoilDatabase;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 use roverdyn_terramechanics::models::wong_reece_model::WongReeceModel;
@@ -131,13 +131,28 @@ fn bench(c: &mut Criterion) {
                 w.initialize(&model, &q).unwrap();
                 let mut states = vec![0.0; w.n_states()];
                 w.initial_states(&mut states);
-                w.after_step(&view, &mut states); // sets the warm start, as after a step
+                let mut discrete = vec![0.0; w.n_discrete()];
+                let mut terrain = TerrainState::default();
+                // Sets the warm start, as after a step.
+                w.after_step(
+                    &view,
+                    ComponentStatesMut {
+                        continuous: &mut states,
+                        discrete: &mut discrete,
+                        terrain: &mut terrain,
+                    },
+                );
                 let mut rates = vec![0.0; w.n_states()];
                 let mut efforts = PortEfforts::new(model.nv());
                 c.bench_function(&format!("{group}/{tname}/{mname}"), |bch| {
                     bch.iter(|| {
                         efforts.clear();
-                        black_box(w.evaluate(&view, &states, &mut rates, &mut efforts))
+                        let states = ComponentStates {
+                            continuous: &states,
+                            discrete: &discrete,
+                            terrain: &terrain,
+                        };
+                        black_box(w.evaluate(&view, states, &mut rates, &mut efforts))
                     })
                 });
             }
@@ -145,7 +160,7 @@ fn bench(c: &mut Criterion) {
     }
     // Multi-pass: the wong-reece wheel on the plane reading a rut ahead from a shared terrain
     // memory (1 cm cells; another wheel left a 15 mm rut along the track).
-    let map = TerrainMemory::new(0.01);
+    let mut map = RutMap::new(0.01);
     let other = map.register();
     let rut = Footprint {
         origin_m: [-0.2, 0.0],
@@ -167,14 +182,29 @@ fn bench(c: &mut Criterion) {
     )
     .unwrap();
     w.add_surface("terrain", terrains[0].1.clone(), Pose::identity(), wr);
-    w.set_terrain_memory("terrain", &map).unwrap();
+    w.set_terrain_memory("terrain", 0.01, 1).unwrap();
+    let mut terrain = TerrainState { ruts: Some(map) };
+    w.prepare_terrain(&mut terrain).unwrap();
     let mut states = vec![0.0; w.n_states()];
-    w.after_step(&view, &mut states);
+    let mut discrete = vec![0.0; w.n_discrete()];
+    w.after_step(
+        &view,
+        ComponentStatesMut {
+            continuous: &mut states,
+            discrete: &mut discrete,
+            terrain: &mut terrain,
+        },
+    );
     let mut efforts = PortEfforts::new(model.nv());
     c.bench_function("contact_eval_memory/plane/wong-reece", |bch| {
         bch.iter(|| {
             efforts.clear();
-            black_box(w.evaluate(&view, &states, &mut [], &mut efforts))
+            let states = ComponentStates {
+                continuous: &states,
+                discrete: &discrete,
+                terrain: &terrain,
+            };
+            black_box(w.evaluate(&view, states, &mut [], &mut efforts))
         })
     });
 }

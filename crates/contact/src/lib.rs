@@ -12,7 +12,6 @@
 //! - [`interaction`]: the switched interaction model with its spring states and energy.
 //! - [`wheel_contact`]: [`WheelContact`], the component (terrain + any number of obstacles;
 //!   wrenches add at the wheel port).
-//! - [`terrain_memory`]: the section's shared multi-pass map (ruts that later passes reload on).
 //! - [`tracked_coords`]: the contact coordinates as states (kinematics tracking).
 //! - [`spec`]: the scenario section `[contact]` (raw serde types, validation, building).
 
@@ -20,7 +19,6 @@ pub mod contact_frame;
 mod error;
 pub mod interaction;
 pub mod spec;
-pub mod terrain_memory;
 pub mod tracked_coords;
 pub mod wheel_contact;
 
@@ -29,5 +27,4 @@ pub use interaction::InteractionModel;
 
 pub use roverdyn_geometry::contact::TrackingMethod;
 pub use spec::{ContactSection, build_components, build_components_at, build_wheel_contacts};
-pub use terrain_memory::TerrainMemory;
 pub use wheel_contact::{PairReading, WheelContact};

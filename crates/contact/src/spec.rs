@@ -58,7 +58,6 @@
 
 use crate::error::ContactError;
 use crate::interaction::InteractionModel;
-use crate::terrain_memory::TerrainMemory;
 use crate::wheel_contact::WheelContact;
 use nalgebra::{DVector, Rotation3, Unit, Vector3};
 use roverdyn_geometry::contact::TrackingMethod;
@@ -100,7 +99,7 @@ pub struct ContactSection {
     pub terrain_memory: Option<TerrainMemorySpec>,
 }
 
-/// `[contact.terrain_memory]`: the grid of the shared rut map ([`crate::terrain_memory`]).
+/// `[contact.terrain_memory]`: the grid of the shared rut map ([`roverdyn_system::terrain_state`]).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TerrainMemorySpec {
@@ -841,11 +840,9 @@ pub fn build_wheel_contacts(
         })
         .collect::<Result<_, ContactError>>()?;
     // One map for the whole section, so that the wheels roll in each other's ruts; wheels
-    // register in file order.
-    let memory = section
-        .terrain_memory
-        .as_ref()
-        .map(|m| TerrainMemory::new(m.cell_m));
+    // take their user ids in file order.
+    let memory_cell_m = section.terrain_memory.as_ref().map(|m| m.cell_m);
+    let mut next_user = 0;
     plans
         .into_iter()
         .map(|p| {
@@ -858,8 +855,9 @@ pub fn build_wheel_contacts(
                 let wong_reece = m.kind_name() == "wong-reece";
                 w.add_surface("terrain", surface.clone(), Pose::identity(), m);
                 // Only the wong-reece model reloads along C.4; rigid and hybrid ignore ruts.
-                if let (Some(map), true) = (&memory, wong_reece) {
-                    w.set_terrain_memory("terrain", map)?;
+                if let (Some(cell_m), true) = (memory_cell_m, wong_reece) {
+                    w.set_terrain_memory("terrain", cell_m, next_user)?;
+                    next_user += 1;
                 }
             }
             for ((label, s, x_wo), m) in obstacles.iter().zip(p.obstacles) {

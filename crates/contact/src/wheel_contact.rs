@@ -17,9 +17,15 @@
 //! 4. the wrench on the wheel, `F_W = Ad(X_WC)^{-T} F_C` (seed B.19's adjoint), summed over the
 //!    pairs at the wheel's port; the environment receives `−F` at the same point.
 //!
-//! Multi-pass: a wong-reece terrain pair may share the section's [`TerrainMemory`]. Evaluations
-//! read the deepest rut over the patch ahead of the contact point into the model's soil memory
-//! (reloading along seed C.4); `after_step` records the accepted sinkage under the contact.
+//! State: the component holds none. Its continuous states (spring extensions, tracked contact
+//! coordinates) and its discrete states (each pair's warm start, [`COORD_STATES`] numbers in
+//! the [`crate::tracked_coords`] layout) come from the simulation state, and so does the shared
+//! rut map.
+//!
+//! Multi-pass: a wong-reece terrain pair may use the terrain state's rut map
+//! ([`roverdyn_system::RutMap`]). Evaluations read the deepest rut over the patch ahead of the
+//! contact point into the model's soil memory (reloading along seed C.4); `after_step` records
+//! the accepted sinkage under the contact.
 //!
 //! Energy: with `H_c` the springs' energy, the dissipated power is `−P_port − dH_c/dt`, the
 //! component's energy contract solved for the resistor, with `P_port = F_W · V_WB_W` paired
@@ -30,7 +36,6 @@
 use crate::contact_frame::{ContactKinematics, contact_kinematics};
 use crate::error::ContactError;
 use crate::interaction::{InteractionModel, InteractionOutput};
-use crate::terrain_memory::{Footprint, TerrainMemory};
 use crate::tracked_coords::{self, COORD_STATES};
 use nalgebra::{DVector, Vector3};
 use roverdyn_geometry::contact::{
@@ -41,7 +46,10 @@ use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::{GeometryError, Surface};
 use roverdyn_multibody::{self as mb, Expressed, ExternalWrench, FramePort, Model, Workspace};
 use roverdyn_spatial::{Pose, Twist, Wrench};
-use roverdyn_system::{Component, ComponentPower, MechanismView, PortEfforts, PortUse};
+use roverdyn_system::{
+    Component, ComponentPower, ComponentSample, ComponentStage, ComponentStates,
+    ComponentStatesMut, Footprint, MechanismView, PortEfforts, PortUse, TerrainState,
+};
 use roverdyn_terramechanics::SoilMemory;
 use roverdyn_terramechanics::models::{ContactInput, WheelState};
 use roverdyn_terramechanics::slip::slip_ratio;
@@ -57,12 +65,21 @@ struct Pair {
     state_offset: Option<usize>,
     /// Offset of its [`COORD_STATES`] contact-coordinate states, with kinematics tracking.
     coords_offset: Option<usize>,
-    /// Closest pair at the initial pose, if [`WheelContact::initialize`] was called.
+    /// Offset of its warm start (the contact coordinates of the last accepted step, the
+    /// Newton start) in the component's discrete states, [`COORD_STATES`] long.
+    warm_offset: usize,
+    /// Closest pair at the initial pose, if [`WheelContact::initialize`] was called: the
+    /// initial warm start.
     initial: Option<ContactCoords>,
-    /// Contact coordinates of the last accepted step (the Newton warm start).
-    warm: Option<ContactCoords>,
-    /// The section's terrain memory and this pair's wheel id in it, if multi-pass is on.
-    memory: Option<(TerrainMemory, usize)>,
+    /// This pair's use of the terrain state's rut map, if multi-pass is on.
+    memory: Option<RutUse>,
+}
+
+/// A pair's place in the terrain state's rut map.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct RutUse {
+    cell_m: f64,
+    user: usize,
 }
 
 /// Everything one pair contributes at one instant.
@@ -210,22 +227,23 @@ impl WheelContact {
             interaction,
             state_offset: None,
             coords_offset: None,
+            warm_offset: 0,
             initial: None,
-            warm: None,
             memory: None,
         });
         self.layout_states();
         self
     }
 
-    /// Makes the pair `label` (a wong-reece terrain) read and write the shared terrain memory
-    /// `memory` (multi-pass, [`crate::terrain_memory`]); the wheel registers in it. Only
-    /// wong-reece pairs reload along C.4, so other models are rejected. A clone of the wheel
-    /// shares the map and the wheel's id in it: build a fresh section per run instead.
+    /// Makes the pair `label` (a wong-reece terrain) read and write the terrain state's rut map
+    /// (multi-pass, [`roverdyn_system::terrain_state`]) of cell side `cell_m`, as user `user`
+    /// (each wheel sharing the map needs its own id). Only wong-reece pairs reload along C.4, so
+    /// other models are rejected.
     pub fn set_terrain_memory(
         &mut self,
         label: &str,
-        memory: &TerrainMemory,
+        cell_m: f64,
+        user: usize,
     ) -> Result<&mut Self, ContactError> {
         let name = &self.name;
         let p = self
@@ -244,7 +262,7 @@ impl WheelContact {
                 ),
             ));
         }
-        p.memory = Some((memory.clone(), memory.register()));
+        p.memory = Some(RutUse { cell_m, user });
         Ok(self)
     }
 
@@ -293,10 +311,11 @@ impl WheelContact {
         Ok(())
     }
 
-    /// Assigns each pair its spring and coordinate state blocks.
+    /// Assigns each pair its spring and coordinate state blocks and its warm-start block.
     fn layout_states(&mut self) {
         let mut next = 0;
-        for p in &mut self.pairs {
+        for (k, p) in self.pairs.iter_mut().enumerate() {
+            p.warm_offset = k * COORD_STATES;
             p.state_offset = p.interaction.has_springs().then_some(next);
             if p.state_offset.is_some() {
                 next += 2;
@@ -318,18 +337,38 @@ impl WheelContact {
     pub fn read(
         &self,
         view: &MechanismView<'_>,
-        states: &[f64],
+        states: ComponentStates<'_>,
     ) -> Result<Vec<PairReading>, ContactError> {
         let mut out = Vec::with_capacity(self.pairs.len());
         self.read_into(view, states, &mut out)?;
         Ok(out)
     }
 
+    /// Reads every pair as at the start of a run: continuous states `continuous`, the initial
+    /// warm starts and no terrain memory (for inspection and tests).
+    pub fn read_fresh(
+        &self,
+        view: &MechanismView<'_>,
+        continuous: &[f64],
+    ) -> Result<Vec<PairReading>, ContactError> {
+        let mut discrete = vec![0.0; self.n_discrete()];
+        self.initial_discrete(&mut discrete);
+        let terrain = TerrainState::default();
+        self.read(
+            view,
+            ComponentStates {
+                continuous,
+                discrete: &discrete,
+                terrain: &terrain,
+            },
+        )
+    }
+
     /// [`WheelContact::read`] into `out` (cleared first), reusing its storage.
     fn read_into(
         &self,
         view: &MechanismView<'_>,
-        states: &[f64],
+        states: ComponentStates<'_>,
         out: &mut Vec<PairReading>,
     ) -> Result<(), ContactError> {
         out.clear();
@@ -341,10 +380,16 @@ impl WheelContact {
         Ok(())
     }
 
-    fn closest_pair(&self, p: &Pair, x_es: &Pose) -> Result<ContactSolution, GeometryError> {
+    fn closest_pair(
+        &self,
+        p: &Pair,
+        x_es: &Pose,
+        discrete: &[f64],
+    ) -> Result<ContactSolution, GeometryError> {
+        let warm = tracked_coords::read(&discrete[p.warm_offset..p.warm_offset + COORD_STATES]);
         // A sphere wheel's closest pair is its centre's projection (in closed form on a plane):
         // the projection's answer at a fraction of the cost.
-        let warm_uv1 = p.warm.or(p.initial).map(|w| w.uv1);
+        let warm_uv1 = warm.map(|w| w.uv1);
         if let Some(Ok(solved)) =
             sphere_contact(&p.surface, &self.wheel, x_es, warm_uv1, &self.projection)
         {
@@ -353,7 +398,7 @@ impl WheelContact {
         let global = || initial_contact(&p.surface, &self.wheel, x_es, &self.search);
         // Before the first accepted step the closest pair at the initial pose is the warm
         // start: the global search costs milliseconds, a projection microseconds.
-        let Some(w) = p.warm.or(p.initial) else {
+        let Some(w) = warm else {
             return global();
         };
         match project(
@@ -378,7 +423,7 @@ impl WheelContact {
         p: &Pair,
         x_ws: &Pose,
         v_wb_w: &Twist,
-        states: &[f64],
+        states: ComponentStates<'_>,
     ) -> Result<Located, ContactError> {
         let geo = |source| ContactError::Geometry {
             context: format!("{} against {}", self.name, p.label),
@@ -387,7 +432,7 @@ impl WheelContact {
         let x_es = p.x_we.inverse() * *x_ws; // B.18
         let tracked = p
             .coords_offset
-            .and_then(|o| tracked_coords::read(&states[o..o + COORD_STATES]));
+            .and_then(|o| tracked_coords::read(&states.continuous[o..o + COORD_STATES]));
         // The environment's outward normal and Gauss x axis at its point: a projection has just
         // computed them (its solution's frame 1); tracked coordinates need them evaluated.
         let (coords, env_frame) = match tracked {
@@ -397,7 +442,7 @@ impl WheelContact {
                 (c, g1.frame)
             }
             None => {
-                let s = self.closest_pair(p, &x_es).map_err(geo)?;
+                let s = self.closest_pair(p, &x_es, states.discrete).map_err(geo)?;
                 (s.coords, *s.frame1.rotation.matrix())
             }
         };
@@ -437,26 +482,26 @@ impl WheelContact {
         p: &Pair,
         x_ws: &Pose,
         v_wb_w: &Twist,
-        states: &[f64],
+        states: ComponentStates<'_>,
     ) -> Result<PairReading, ContactError> {
         let located = self.locate_pair(p, x_ws, v_wb_w, states)?;
         Ok(self.interact(p, located, states))
     }
 
     /// The pair's interaction model at a located contact: its forces and the wrench they make.
-    fn interact(&self, p: &Pair, located: Located, states: &[f64]) -> PairReading {
+    fn interact(&self, p: &Pair, located: Located, states: ComponentStates<'_>) -> PairReading {
         let Located {
             coords,
             kinematics: kin,
             input,
         } = located;
-        let y = p
-            .state_offset
-            .map_or([0.0; 2], |o| [states[o], states[o + 1]]);
-        let memory = match &p.memory {
-            Some((map, user)) if kin.penetration_m > 0.0 => {
-                map.read(*user, &self.patch_ahead(&kin))
-            }
+        let y = p.state_offset.map_or([0.0; 2], |o| {
+            [states.continuous[o], states.continuous[o + 1]]
+        });
+        let memory = match (&p.memory, &states.terrain.ruts) {
+            (Some(u), Some(map)) if kin.penetration_m > 0.0 => SoilMemory {
+                max_sinkage_m: map.read(u.user, &self.patch_ahead(&kin)),
+            },
             _ => SoilMemory::default(),
         };
         let state = WheelState {
@@ -568,65 +613,36 @@ fn contact_line(width_m: f64, kin: &ContactKinematics) -> Footprint {
     }
 }
 
-impl Component for WheelContact {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn ports(&self) -> Vec<PortUse> {
-        vec![PortUse::frame_wrench(self.body_name.clone())]
-    }
-
-    fn n_states(&self) -> usize {
-        self.n_states
-    }
-
-    fn initial_states(&self, out: &mut [f64]) {
-        out.fill(0.0);
-        for p in &self.pairs {
-            if let Some(o) = p.coords_offset {
-                let block = &mut out[o..o + COORD_STATES];
-                match &p.initial {
-                    Some(c) => tracked_coords::write(c, block),
-                    None => tracked_coords::clear(block),
-                }
-            }
-        }
-    }
-
-    fn take_error(&mut self) -> Option<String> {
-        self.error.take()
-    }
-
-    fn evaluate(
+impl WheelContact {
+    /// The evaluation shared by `evaluate` and `sample`: reads every pair into the readings
+    /// buffer, writes the rates and the wheel's wrench, and returns the power terms. On a
+    /// geometry failure the step is poisoned (non-finite rates and wrench) and the error kept.
+    fn evaluate_into_readings(
         &mut self,
         view: &MechanismView<'_>,
-        states: &[f64],
+        states: ComponentStates<'_>,
         rates: &mut [f64],
         efforts: &mut PortEfforts,
-    ) -> ComponentPower {
+    ) -> Result<ComponentPower, ComponentPower> {
         let mut readings = std::mem::take(&mut self.readings);
-        match self.read_into(view, states, &mut readings) {
-            Ok(()) => {}
-            Err(e) => {
-                self.readings = readings;
-                self.error.get_or_insert_with(|| e.to_string());
-                // Lost contact geometry cannot be recovered inside a rate evaluation: poison
-                // the step so the simulator's health check stops the run.
-                rates.fill(f64::NAN);
-                efforts.wrenches.push(ExternalWrench {
-                    port: self.port,
-                    wrench: Wrench::new(Vector3::repeat(f64::NAN), Vector3::repeat(f64::NAN)),
-                    expressed: Expressed::World,
-                });
-                return ComponentPower {
-                    supplied_w: 0.0,
-                    dissipated_w: f64::NAN,
-                };
-            }
-        };
+        if let Err(e) = self.read_into(view, states, &mut readings) {
+            self.readings = readings;
+            self.error.get_or_insert_with(|| e.to_string());
+            // Lost contact geometry cannot be recovered inside a rate evaluation: poison the
+            // step so the simulator's health check stops the run.
+            rates.fill(f64::NAN);
+            efforts.wrenches.push(ExternalWrench {
+                port: self.port,
+                wrench: Wrench::new(Vector3::repeat(f64::NAN), Vector3::repeat(f64::NAN)),
+                expressed: Expressed::World,
+            });
+            return Err(ComponentPower {
+                supplied_w: 0.0,
+                dissipated_w: f64::NAN,
+            });
+        }
         let v_wb_w = *view.ws.body_twist(self.port.body);
-        if let Err(e) = self.coordinate_rates(&v_wb_w, states, rates) {
+        if let Err(e) = self.coordinate_rates(&v_wb_w, states.continuous, rates) {
             // A singular relative curvature or a parameter off its domain: as above.
             self.error.get_or_insert_with(|| e.to_string());
             rates.fill(f64::NAN);
@@ -649,84 +665,15 @@ impl Component for WheelContact {
         });
         self.readings = readings;
         let port_power = total.power(&v_wb_w);
-        ComponentPower {
+        Ok(ComponentPower {
             supplied_w: 0.0,
             dissipated_w: -port_power - stored_power,
-        }
+        })
     }
 
-    fn stored_energy(&self, view: &MechanismView<'_>, states: &[f64]) -> f64 {
-        match self.read(view, states) {
-            Ok(rs) => rs.iter().map(|r| r.interaction.stored_energy_j).sum(),
-            Err(_) => f64::NAN,
-        }
-    }
-
-    fn after_step(&mut self, view: &MechanismView<'_>, states: &mut [f64]) -> f64 {
-        let x_ws = self.port.pose(view.ws);
-        let v_wb_w = *view.ws.body_twist(self.port.body);
-        // Only a pair that marks a terrain memory needs the model's answer (its sinkage); the
-        // others need where they touch and the spring input.
-        let located: Result<Vec<(Located, Option<f64>)>, ContactError> = self
-            .pairs
-            .iter()
-            .map(|p| {
-                let located = self.locate_pair(p, &x_ws, &v_wb_w, states)?;
-                let sinkage = p.memory.as_ref().and_then(|_| {
-                    let r = self.interact(p, located, states);
-                    r.in_contact.then_some(r.interaction.output.sinkage_m)
-                });
-                Ok((located, sinkage))
-            })
-            .collect();
-        let Ok(located) = located else {
-            return f64::NAN;
-        };
-        let mut released = 0.0;
-        let width_m = self.width_m;
-        for (p, (r, sinkage)) in self.pairs.iter_mut().zip(&located) {
-            p.warm = Some(r.coords);
-            if let Some((map, user)) = &p.memory {
-                // The accepted sinkage marks the cells under the contact; leaving cells commits
-                // them (no stored energy changes: see `terrain_memory`).
-                let line = sinkage.map(|_| contact_line(width_m, &r.kinematics));
-                map.record(*user, line.as_ref(), sinkage.unwrap_or(0.0));
-            }
-            if let Some(o) = p.coords_offset {
-                // Seeds an unseeded block with the closest pair just found (a no-op rewrite of
-                // a seeded one). The coordinates store no energy, so nothing is released.
-                tracked_coords::write(&r.coords, &mut states[o..o + COORD_STATES]);
-            }
-            if let Some(o) = p.state_offset {
-                let mut y = [states[o], states[o + 1]];
-                released += p.interaction.after_step(&r.input, &mut y);
-                states[o] = y[0];
-                states[o + 1] = y[1];
-            }
-        }
-        released
-    }
-
-    fn signal_names(&self) -> Vec<String> {
-        // A pair with terrain memory adds `rut_depth_m` (columns without a memory are unchanged).
-        self.pairs
-            .iter()
-            .flat_map(|p| {
-                PAIR_SIGNALS
-                    .iter()
-                    .copied()
-                    .chain(p.memory.as_ref().map(|_| "rut_depth_m"))
-                    .map(move |s| format!("{}.{s}", p.label))
-            })
-            .collect()
-    }
-
-    fn signals(&self, view: &MechanismView<'_>, states: &[f64], out: &mut Vec<f64>) {
-        let Ok(readings) = self.read(view, states) else {
-            out.extend(std::iter::repeat_n(f64::NAN, self.signal_count()));
-            return;
-        };
-        for (pair, r) in self.pairs.iter().zip(&readings) {
+    /// Appends the signals of `readings` to `out`, in [`Component::signal_names`] order.
+    fn push_signals(&self, readings: &[PairReading], out: &mut Vec<f64>) {
+        for (pair, r) in self.pairs.iter().zip(readings) {
             let f = r.interaction.output.force_n;
             let (slip, angle) = self.slip_signals(r);
             let p = r.kinematics.x_wc.translation;
@@ -756,6 +703,185 @@ impl Component for WheelContact {
             ]);
             if pair.memory.is_some() {
                 out.push(r.rut_depth_m);
+            }
+        }
+    }
+}
+
+impl Component for WheelContact {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn ports(&self) -> Vec<PortUse> {
+        vec![PortUse::frame_wrench(self.body_name.clone())]
+    }
+
+    fn stage(&self) -> ComponentStage {
+        ComponentStage::Contacts
+    }
+
+    fn n_states(&self) -> usize {
+        self.n_states
+    }
+
+    fn initial_states(&self, out: &mut [f64]) {
+        out.fill(0.0);
+        for p in &self.pairs {
+            if let Some(o) = p.coords_offset {
+                let block = &mut out[o..o + COORD_STATES];
+                match &p.initial {
+                    Some(c) => tracked_coords::write(c, block),
+                    None => tracked_coords::clear(block),
+                }
+            }
+        }
+    }
+
+    fn n_discrete(&self) -> usize {
+        self.pairs.len() * COORD_STATES
+    }
+
+    /// Each pair's warm start: the closest pair at the initial pose if
+    /// [`WheelContact::initialize`] found it, else none (the first evaluation searches).
+    fn initial_discrete(&self, out: &mut [f64]) {
+        for p in &self.pairs {
+            let block = &mut out[p.warm_offset..p.warm_offset + COORD_STATES];
+            match &p.initial {
+                Some(c) => tracked_coords::write(c, block),
+                None => tracked_coords::clear(block),
+            }
+        }
+    }
+
+    fn prepare_terrain(&self, terrain: &mut TerrainState) -> Result<(), String> {
+        for u in self.pairs.iter().filter_map(|p| p.memory) {
+            terrain.require_ruts(u.cell_m, u.user)?;
+        }
+        Ok(())
+    }
+
+    fn take_error(&mut self) -> Option<String> {
+        self.error.take()
+    }
+
+    fn evaluate(
+        &mut self,
+        view: &MechanismView<'_>,
+        states: ComponentStates<'_>,
+        rates: &mut [f64],
+        efforts: &mut PortEfforts,
+    ) -> ComponentPower {
+        match self.evaluate_into_readings(view, states, rates, efforts) {
+            Ok(p) | Err(p) => p,
+        }
+    }
+
+    fn stored_energy(&self, view: &MechanismView<'_>, states: ComponentStates<'_>) -> f64 {
+        match self.read(view, states) {
+            Ok(rs) => rs.iter().map(|r| r.interaction.stored_energy_j).sum(),
+            Err(_) => f64::NAN,
+        }
+    }
+
+    fn after_step(&mut self, view: &MechanismView<'_>, states: ComponentStatesMut<'_>) -> f64 {
+        let x_ws = self.port.pose(view.ws);
+        let v_wb_w = *view.ws.body_twist(self.port.body);
+        // Only a pair that marks a terrain memory needs the model's answer (its sinkage); the
+        // others need where they touch and the spring input.
+        let located: Result<Vec<(Located, Option<f64>)>, ContactError> = self
+            .pairs
+            .iter()
+            .map(|p| {
+                let located = self.locate_pair(p, &x_ws, &v_wb_w, states.as_ref())?;
+                let sinkage = p.memory.as_ref().and_then(|_| {
+                    let r = self.interact(p, located, states.as_ref());
+                    r.in_contact.then_some(r.interaction.output.sinkage_m)
+                });
+                Ok((located, sinkage))
+            })
+            .collect();
+        let Ok(located) = located else {
+            return f64::NAN;
+        };
+        let ComponentStatesMut {
+            continuous,
+            discrete,
+            terrain,
+        } = states;
+        let mut released = 0.0;
+        for (p, (r, sinkage)) in self.pairs.iter().zip(&located) {
+            let warm = &mut discrete[p.warm_offset..p.warm_offset + COORD_STATES];
+            tracked_coords::write(&r.coords, warm);
+            if let (Some(u), Some(map)) = (&p.memory, terrain.ruts.as_mut()) {
+                // The accepted sinkage marks the cells under the contact; leaving cells commits
+                // them (no stored energy changes: see `terrain_state`).
+                let line = sinkage.map(|_| contact_line(self.width_m, &r.kinematics));
+                map.record(u.user, line.as_ref(), sinkage.unwrap_or(0.0));
+            }
+            if let Some(o) = p.coords_offset {
+                // Seeds an unseeded block with the closest pair just found (a no-op rewrite of
+                // a seeded one). The coordinates store no energy, so nothing is released.
+                tracked_coords::write(&r.coords, &mut continuous[o..o + COORD_STATES]);
+            }
+            if let Some(o) = p.state_offset {
+                let mut y = [continuous[o], continuous[o + 1]];
+                released += p.interaction.after_step(&r.input, &mut y);
+                continuous[o] = y[0];
+                continuous[o + 1] = y[1];
+            }
+        }
+        released
+    }
+
+    fn signal_names(&self) -> Vec<String> {
+        // A pair with terrain memory adds `rut_depth_m` (columns without a memory are unchanged).
+        self.pairs
+            .iter()
+            .flat_map(|p| {
+                PAIR_SIGNALS
+                    .iter()
+                    .copied()
+                    .chain(p.memory.as_ref().map(|_| "rut_depth_m"))
+                    .map(move |s| format!("{}.{s}", p.label))
+            })
+            .collect()
+    }
+
+    fn signals(&self, view: &MechanismView<'_>, states: ComponentStates<'_>, out: &mut Vec<f64>) {
+        match self.read(view, states) {
+            Ok(readings) => self.push_signals(&readings, out),
+            Err(_) => out.extend(std::iter::repeat_n(f64::NAN, self.signal_count())),
+        }
+    }
+
+    /// One read of every pair gives the efforts, the power, the stored energy and the signals.
+    fn sample(
+        &mut self,
+        view: &MechanismView<'_>,
+        states: ComponentStates<'_>,
+        rates: &mut [f64],
+        efforts: &mut PortEfforts,
+        signals: &mut Vec<f64>,
+    ) -> ComponentSample {
+        match self.evaluate_into_readings(view, states, rates, efforts) {
+            Ok(power) => {
+                self.push_signals(&self.readings, signals);
+                ComponentSample {
+                    power,
+                    stored_j: self
+                        .readings
+                        .iter()
+                        .map(|r| r.interaction.stored_energy_j)
+                        .sum(),
+                }
+            }
+            Err(power) => {
+                signals.extend(std::iter::repeat_n(f64::NAN, self.signal_count()));
+                ComponentSample {
+                    power,
+                    stored_j: f64::NAN,
+                }
             }
         }
     }

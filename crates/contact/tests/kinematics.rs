@@ -29,7 +29,7 @@ fn penetration_and_rate(
         v,
         ws: &ws,
     };
-    let r = wheel.read(&view, &[0.0, 0.0]).unwrap();
+    let r = wheel.read_fresh(&view, &[0.0, 0.0]).unwrap();
     (
         r[0].kinematics.penetration_m,
         r[0].kinematics.penetration_rate_m_per_s,
@@ -118,8 +118,8 @@ fn a_rotated_obstacle_acts_like_the_equivalent_unrotated_one() {
         ws: &ws,
     };
     let (a, b) = (
-        turned.read(&view, &[0.0, 0.0]).unwrap()[0],
-        plain.read(&view, &[0.0, 0.0]).unwrap()[0],
+        turned.read_fresh(&view, &[0.0, 0.0]).unwrap()[0],
+        plain.read_fresh(&view, &[0.0, 0.0]).unwrap()[0],
     );
     assert!(a.in_contact && b.in_contact);
     // Both are Newton solutions to 1e-12 m of the same geometry in different frames.

@@ -15,7 +15,7 @@ mod common;
 use common::rig::{Rig, mean};
 use common::*;
 use nalgebra::Vector3;
-use roverdyn_contact::{ContactSection, InteractionModel, TerrainMemory, WheelContact};
+use roverdyn_contact::{ContactSection, InteractionModel, WheelContact};
 use roverdyn_geometry::shapes::WheelSurface;
 use roverdyn_geometry::wheel::Sphere;
 use roverdyn_multibody::Model;
@@ -76,19 +76,21 @@ fn normal_damping(soil: &Soil, first: &TestPoint) -> f64 {
     2.0 * (k * LOAD / G).sqrt()
 }
 
-/// Both wheels as built by hand, sharing `memory` if given.
+/// Both wheels as built by hand, sharing a rut map of cell side `memory_cell_m` if given (the
+/// wheels take user ids 0, 1, … in order).
 fn wheels_by_api(
     model: &Model,
     names: &[&str],
     soil: &Soil,
-    memory: Option<&TerrainMemory>,
+    memory_cell_m: Option<f64>,
 ) -> Vec<WheelContact> {
     let wr = wong_reece(soil);
     let first = sweep(&wr, soil, LOAD, &[SLIP], 1).unwrap()[0];
     let x_bs = Pose::from_axis_angle(&Vector3::x_axis(), -std::f64::consts::FRAC_PI_2);
     names
         .iter()
-        .map(|w| {
+        .enumerate()
+        .map(|(user, w)| {
             let m =
                 WongReeceModel::new(wr.clone(), soil.clone(), normal_damping(soil, &first), 1e-3)
                     .unwrap();
@@ -109,8 +111,8 @@ fn wheels_by_api(
                 Pose::identity(),
                 InteractionModel::wong_reece(m),
             );
-            if let Some(map) = memory {
-                c.set_terrain_memory("terrain", map).unwrap();
+            if let Some(cell_m) = memory_cell_m {
+                c.set_terrain_memory("terrain", cell_m, user).unwrap();
             }
             c
         })
@@ -170,8 +172,7 @@ fn compare(label: &str, m: Measured, s: &TestPoint) -> (f64, f64, f64) {
 /// Runs the rig on `soil` with memory and checks both wheels against the solver's passes.
 fn second_pass_matches_the_solver(soil: &Soil) -> (Measured, Measured, TestPoint, TestPoint) {
     let model = RIG.model(&WHEELS);
-    let map = TerrainMemory::new(CELL_M);
-    let wheels = wheels_by_api(&model, &WHEELS, soil, Some(&map));
+    let wheels = wheels_by_api(&model, &WHEELS, soil, Some(CELL_M));
     let out = RIG.run(&model, &WHEELS, wheels, DURATION_S, f64::INFINITY);
     // Energy: the rut changes the soil's state, not a stored energy; the soil dissipates all
     // the power it takes, so the assembly audit closes on a rut as on virgin soil. RK4 at 1 ms:
@@ -274,10 +275,9 @@ fn without_memory_every_pass_meets_virgin_soil_and_memory_changes_nothing_before
         wheels_by_api(&model, &WHEELS, &soil, None),
         DURATION_S,
     );
-    let map = TerrainMemory::new(CELL_M);
     let with = run(
         &model,
-        wheels_by_api(&model, &WHEELS, &soil, Some(&map)),
+        wheels_by_api(&model, &WHEELS, &soil, Some(CELL_M)),
         DURATION_S,
     );
     // Without a memory both wheels are first passes (today's behaviour).
@@ -393,8 +393,7 @@ fn a_wheel_driven_back_reloads_on_its_own_rut() {
     let soil = dry_sand();
     let names = ["front"];
     let model = RIG.model(&names);
-    let map = TerrainMemory::new(CELL_M);
-    let wheels = wheels_by_api(&model, &names, &soil, Some(&map));
+    let wheels = wheels_by_api(&model, &names, &soil, Some(CELL_M));
     let out = RIG.run(&model, &names, wheels, 5.0, 3.0);
     let s = &out.series;
     let wr = wong_reece(&soil);

@@ -153,7 +153,7 @@ fn read_at(model: &Model, text: &str, s: &BallState) -> PairReading {
         v: &st.v,
         ws: &ws,
     };
-    wheels[0].read(&view, &[]).unwrap()[0]
+    wheels[0].read_fresh(&view, &[]).unwrap()[0]
 }
 
 /// What the library says at `s`, with slip and slip angle by hand: the axle moves at V = vx,

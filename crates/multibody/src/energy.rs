@@ -39,6 +39,12 @@ pub fn hamiltonian(
 ) -> Energy {
     forward_kinematics(model, q, ws);
     forward_velocities(model, v, ws);
+    hamiltonian_after_kinematics(model, q, ws)
+}
+
+/// [`hamiltonian`] with the kinematics of `(q, v)` already in `ws`, for a stage that has just
+/// run them.
+pub fn hamiltonian_after_kinematics(model: &Model, q: &DVector<f64>, ws: &Workspace) -> Energy {
     let kinetic_j = ws
         .inertia_w
         .iter()

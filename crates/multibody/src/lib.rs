@@ -78,7 +78,7 @@ mod workspace;
 pub use aba::aba;
 pub use builder::ModelBuilder;
 pub use crba::mass_matrix;
-pub use energy::{Energy, generalised_momentum, hamiltonian};
+pub use energy::{Energy, generalised_momentum, hamiltonian, hamiltonian_after_kinematics};
 pub use error::{BuildError, DynamicsError};
 pub use forward_dynamics::{
     cholesky_forward_dynamics, forward_dynamics, forward_dynamics_after_kinematics,
@@ -95,7 +95,10 @@ pub use ports::{
     Expressed, ExternalWrench, FramePort, JointPortReading, PowerBalance, frame_port_power,
     frame_twist, joint_port,
 };
-pub use projection::{constraint_violation, project_positions, project_velocities};
+pub use projection::{
+    constraint_violation, constraint_violation_after_kinematics, project_positions,
+    project_velocities,
+};
 pub use rnea::rnea;
 pub use state::State;
 pub use workspace::Workspace;

@@ -18,6 +18,15 @@ pub fn constraint_violation(
 ) -> ConstraintViolation {
     forward_kinematics(model, q, ws);
     forward_velocities(model, v, ws);
+    constraint_violation_after_kinematics(model, v, ws)
+}
+
+/// [`constraint_violation`] with the kinematics of `(q, v)` already in `ws`.
+pub fn constraint_violation_after_kinematics(
+    model: &Model,
+    v: &DVector<f64>,
+    ws: &mut Workspace,
+) -> ConstraintViolation {
     evaluate(model, Some(v), ws);
     summarise(model, ws)
 }

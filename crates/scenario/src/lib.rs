@@ -67,12 +67,14 @@
 mod build;
 mod error;
 pub mod raw;
+pub mod scene;
 mod spec;
 mod toml_error;
 mod validate;
 
 pub use build::{ASSEMBLY_TOL, Assembly, Scenario};
 pub use error::ScenarioError;
+pub use scene::Scene;
 pub use spec::{BodyEntry, InitialJointState, JointEntry, ScenarioSpec, SimSettings};
 pub use validate::{FORMAT_VERSION, WORLD};
 

@@ -2,6 +2,32 @@
 
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 use roverdyn_multibody::{JointKind, Model};
+use roverdyn_system::Component;
+
+/// Per-component audit columns, after `audit.<component>.`: the power it delivers into the
+/// mechanism through its ports, what its sources supply, what its resistors dissipate, the
+/// energy it stores, and the supplied and dissipated energy since the start.
+pub const AUDIT_COLUMNS: [&str; 6] = [
+    "port_w",
+    "supplied_w",
+    "dissipated_w",
+    "stored_j",
+    "supplied_j",
+    "dissipated_j",
+];
+
+/// The audit columns of every component, `audit.<component>.<column>`, after all the
+/// components' own signals.
+pub fn audit_column_names(components: &[Box<dyn Component + '_>]) -> Vec<String> {
+    components
+        .iter()
+        .flat_map(|c| {
+            AUDIT_COLUMNS
+                .iter()
+                .map(move |s| format!("audit.{}.{s}", c.name()))
+        })
+        .collect()
+}
 
 /// The columns every run writes after the joint columns, in this order.
 pub const ENERGY_COLUMNS: [&str; 6] = [

@@ -1,23 +1,34 @@
-//! roverdyn-sim: the simulation loop, the energy audit, health checks and atomic outputs.
+//! roverdyn-sim: the simulation loop, the energy audit, health checks and the recorders.
 //!
-//! [`simulate_assembly`] runs a built [`roverdyn_multibody::Model`] with [`Component`]s attached
-//! at its power ports (motors, contacts, controllers), from an initial state, sampling the joint
-//! coordinates, the energies and the audit residual, and stops early (keeping the samples) when
-//! the state becomes non-finite or the energy runs away. [`output`] writes the results
-//! atomically.
+//! A [`Simulation`] runs a built [`roverdyn_multibody::Model`] with [`Component`]s attached at
+//! its power ports (motors, contacts, controllers), from an initial state. Everything that
+//! changes lives in one [`SimState`] (named by its [`StateLayout`]), which can be snapshotted and
+//! restored. Each step is a list of named stages ([`run`]); every sample goes to the
+//! [`Recorder`]s (the CSV time series, body poses and scene, the summary). A run stops early,
+//! keeping its samples, when the state becomes non-finite or the energy runs away.
+//! [`simulate_assembly`] is the whole run with the samples kept in memory.
 
 pub mod columns;
 pub mod output;
+pub mod recorder;
 mod run;
+pub mod state;
 mod system;
 pub mod testbed;
+pub mod timings;
 
 pub use output::{OutputError, TimeSeries, write_csv, write_json};
+pub use recorder::{
+    CsvRecorder, PoseRecorder, Recorder, RunInfo, SampleRow, SeriesRecorder, SummaryRecorder,
+};
 pub use roverdyn_system::{
     AssemblyError, Component, ComponentPower, Gives, MechanismView, PortEfforts, PortRef, PortUse,
     check_assembly,
 };
 pub use run::{
-    RunOutcome, RunSettings, RunStatus, SetupError, Summary, simulate, simulate_assembly,
+    RunOutcome, RunSettings, RunStatus, SetupError, Simulation, Snapshot, Summary, simulate,
+    simulate_assembly,
 };
-pub use system::{AUDIT_STATES, AssembledSystem, Audit, ComponentEnergy};
+pub use state::{AUDIT_STATES, Audit, SimState, StateLayout};
+pub use system::{AssembledSystem, ComponentEnergy, Stepping};
+pub use timings::{Stage, StageTime, StageTimer};

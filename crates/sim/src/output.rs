@@ -2,7 +2,8 @@
 //!
 //! A reader never sees a half-written file: each file is written to a temporary sibling, flushed
 //! to disk and renamed over the target. A run that stops early (divergence) still writes what it
-//! sampled so far.
+//! sampled so far. During a run the [`crate::recorder`]s write; these functions write a whole
+//! series or value at once.
 
 use serde::Serialize;
 use std::io;
@@ -35,24 +36,15 @@ impl TimeSeries {
 
 pub use roverdyn_io::{OutputError, ensure_dir, write_atomic};
 
-/// Writes the series as CSV with a header row. Numbers use Rust's shortest round-trip form, so
-/// the file reproduces the simulated values bit for bit.
+/// Writes the series as CSV with a header row ([`crate::recorder::CsvFile`]: names quoted where
+/// needed, numbers in Rust's shortest round-trip form, atomic).
 pub fn write_csv(path: &Path, series: &TimeSeries) -> Result<(), OutputError> {
-    write_atomic(path, |out| {
-        writeln!(out, "{}", series.columns.join(","))?;
-        let mut line = String::new();
-        for row in &series.rows {
-            line.clear();
-            for (i, value) in row.iter().enumerate() {
-                if i > 0 {
-                    line.push(',');
-                }
-                line.push_str(&value.to_string());
-            }
-            writeln!(out, "{line}")?;
-        }
-        Ok(())
-    })
+    let mut f = crate::recorder::CsvFile::new(path);
+    f.create(&series.columns)?;
+    for row in &series.rows {
+        f.write_row(row)?;
+    }
+    f.commit()
 }
 
 /// Writes any serialisable value as pretty JSON.

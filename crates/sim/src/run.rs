@@ -1,17 +1,29 @@
-//! The simulation loop. Each step is a list of stages:
-//! integrate (positions → velocities → forces → accelerations, inside the integrator's rate
-//! evaluations) → health check → sample (energies, audit, loop drift) → progress.
+//! The simulation loop. A [`Simulation`] owns the assembled system, the integrator and the
+//! [`SimState`]; each step is a list of named stages:
+//!
+//! 1. **integrate**: the integrator's step, whose rate evaluations run kinematics → contacts →
+//!    component forces → dynamics ([`crate::system`]);
+//! 2. **health check**: a failed evaluation or a non-finite state ends the run as diverged;
+//! 3. **after-step**: the kinematics of the accepted state, once, then every component's
+//!    discrete update (warm starts, spring release, terrain memory) booked in the ledger;
+//! 4. **record** (at sample times): energies, loop drift and every component's signals from one
+//!    evaluation each, on the after-step kinematics, handed to the [`Recorder`]s; then the
+//!    energy-runaway check.
 
 use nalgebra::DVector;
 use roverdyn_integrators::{IntegrateError, Integrator, IntegratorSettings};
 use roverdyn_multibody::{self as mb, Model, State, Workspace};
+use roverdyn_system::{Component, ComponentStates, ComponentStatesMut, MechanismView, PortEfforts};
 use serde::Serialize;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use crate::columns::{column_names, push_joint_values};
-use crate::output::TimeSeries;
-use crate::system::{AssembledSystem, Audit, ComponentEnergy};
-use roverdyn_system::{Component, check_assembly};
+use crate::output::OutputError;
+use crate::recorder::{Recorder, RunInfo, SampleRow, SeriesRecorder};
+use crate::state::{Audit, SimState};
+use crate::system::{AssembledSystem, ComponentEnergy, Stepping};
+use crate::timings::{Stage, StageTime, StageTimer};
+use crate::{TimeSeries, check_assembly};
 
 /// How to run: time span, step, method, sampling and the divergence guard.
 #[derive(Debug, Clone)]
@@ -27,6 +39,33 @@ pub struct RunSettings {
     /// The run is declared divergent when the audit residual exceeds this many times the run's
     /// energy scale (see `energy_scale`). A healthy run's residual is a tiny fraction of it.
     pub max_energy_growth: f64,
+    /// Measure the wall time of each stage ([`Summary::stage_times`]).
+    pub stage_timings: bool,
+}
+
+impl RunSettings {
+    /// The default energy-runaway threshold: a healthy run's audit residual stays many orders
+    /// of magnitude below ten times its energy scale.
+    pub const DEFAULT_MAX_ENERGY_GROWTH: f64 = 10.0;
+
+    /// `duration_s` with steps of `dt_s` by `integrator`, a sample every step, the default
+    /// runaway threshold and no stage timers.
+    pub fn new(duration_s: f64, dt_s: f64, integrator: IntegratorSettings) -> Self {
+        Self {
+            duration_s,
+            dt_s,
+            integrator,
+            sample_interval_s: dt_s,
+            max_energy_growth: Self::DEFAULT_MAX_ENERGY_GROWTH,
+            stage_timings: false,
+        }
+    }
+
+    /// The same settings with a sample every `sample_interval_s`.
+    pub fn sampled_every(mut self, sample_interval_s: f64) -> Self {
+        self.sample_interval_s = sample_interval_s;
+        self
+    }
 }
 
 /// How a run ended.
@@ -80,6 +119,9 @@ pub struct Summary {
     /// Energy the mechanism's own joint and stop damping dissipated [J]: the total dissipation
     /// less the components' shares.
     pub mechanism_dissipated_j: f64,
+    /// Wall time per stage, when [`RunSettings::stage_timings`] is on.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stage_times: Option<Vec<StageTime>>,
 }
 
 /// A run's results: the samples and the summary.
@@ -111,9 +153,13 @@ pub enum SetupError {
         /// Why it is rejected.
         reason: String,
     },
+    /// A recorder could not write its output (never the in-memory series).
+    #[error("output: {0}")]
+    Output(#[from] OutputError),
 }
 
 /// Energies and drift at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Sample {
     kinetic: f64,
     potential: f64,
@@ -122,27 +168,60 @@ struct Sample {
     loop_rad: f64,
 }
 
-/// Energies and loop drift at `(t, q, x)`. The potential includes the energy stored in the
-/// components (springs, inductors), so H = T + V is the assembly's Hamiltonian.
-fn measure(
-    sys: &mut AssembledSystem<'_>,
-    ws: &mut Workspace,
-    t: f64,
-    q: &DVector<f64>,
-    x: &DVector<f64>,
-) -> Sample {
-    let model = sys.model();
-    let v = x.rows(0, model.nv()).into_owned();
-    let energy = mb::hamiltonian(model, q, &v, ws);
-    let stored = sys.component_energy(t, q, x);
-    let drift = mb::constraint_violation(model, q, &v, ws);
-    Sample {
-        kinetic: energy.kinetic_j,
-        potential: energy.potential_j() + stored,
-        gravity: energy.gravity_j,
-        loop_m: drift.position_m,
-        loop_rad: drift.rotation_rad,
-    }
+/// Running figures of a run: counters, the sampling schedule and the extremes over samples.
+#[derive(Clone, Debug, PartialEq)]
+struct Progress {
+    steps: u64,
+    rejected: u64,
+    next_sample: f64,
+    /// The first sample (H₀ and the energy scale refer to it), once recorded.
+    first: Option<Sample>,
+    gravity_exchange: f64,
+    last_residual: f64,
+    max_residual: f64,
+    max_loop_m: f64,
+    max_loop_rad: f64,
+    status: Option<RunStatus>,
+}
+
+/// Everything needed to resume a run bit for bit: the state, the integrator's memory (the
+/// adaptive method's step proposal and reused stage), the loop solver's pivot order and the
+/// run's counters.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    /// The simulation state.
+    pub state: SimState,
+    integrator: Integrator,
+    workspace: Workspace,
+    progress: Progress,
+}
+
+/// Scratch of the after-step and record stages: the kinematics of the accepted state, computed
+/// once per step, and the buffers a sample is assembled in.
+struct PostStep {
+    ws: Workspace,
+    v: DVector<f64>,
+    efforts: PortEfforts,
+    rates: Vec<f64>,
+    signals: Vec<f64>,
+    audit_values: Vec<f64>,
+    stored: Vec<f64>,
+    row: Vec<f64>,
+}
+
+/// A run in progress: the assembled system, its integrator and its state.
+pub struct Simulation<'m> {
+    sys: AssembledSystem<'m>,
+    integrator: Integrator,
+    settings: RunSettings,
+    state: SimState,
+    progress: Progress,
+    post: PostStep,
+    columns: Vec<String>,
+    t_end: f64,
+    tiny: f64,
+    timer: StageTimer,
+    wall: Duration,
 }
 
 fn validate(settings: &RunSettings, model: &Model, initial: &State) -> Result<(), SetupError> {
@@ -196,6 +275,531 @@ fn energy_scale(first: &Sample, gravity_exchange: f64, audit: &[f64]) -> f64 {
         + FLOOR_J
 }
 
+impl<'m> Simulation<'m> {
+    /// A run of `model` with `components` attached at its ports, from `initial`.
+    pub fn new(
+        model: &'m Model,
+        components: Vec<Box<dyn Component + 'm>>,
+        initial: &State,
+        settings: &RunSettings,
+    ) -> Result<Self, SetupError> {
+        validate(settings, model, initial)?;
+        check_assembly(model, &components)?;
+        let mut sys = AssembledSystem::new(model, components);
+        sys.timer = StageTimer::new(settings.stage_timings);
+        let terrain = sys
+            .initial_terrain()
+            .map_err(|reason| SetupError::Setting {
+                field: "terrain",
+                reason,
+            })?;
+        let state = SimState {
+            t: initial.t,
+            q: initial.q.clone(),
+            x: sys.initial_x(&initial.v),
+            discrete: sys.initial_discrete(),
+            terrain,
+        };
+        let integrator = Integrator::for_system(
+            &settings.integrator,
+            &Stepping {
+                sys: &mut sys,
+                discrete: &[],
+                terrain: &state.terrain,
+            },
+        )?;
+        let mut columns = column_names(model);
+        columns.extend(sys.signal_names());
+        columns.extend(crate::columns::audit_column_names(sys.components()));
+        let t_end = initial.t + settings.duration_s;
+        let post = PostStep {
+            ws: Workspace::new(model),
+            v: DVector::zeros(model.nv()),
+            efforts: PortEfforts::new(model.nv()),
+            rates: Vec::new(),
+            signals: Vec::new(),
+            audit_values: Vec::new(),
+            stored: Vec::new(),
+            row: Vec::with_capacity(columns.len()),
+        };
+        Ok(Self {
+            integrator,
+            state,
+            progress: Progress {
+                steps: 0,
+                rejected: 0,
+                next_sample: initial.t + settings.sample_interval_s,
+                first: None,
+                gravity_exchange: 0.0,
+                last_residual: 0.0,
+                max_residual: 0.0,
+                max_loop_m: 0.0,
+                max_loop_rad: 0.0,
+                status: None,
+            },
+            post,
+            columns,
+            t_end,
+            tiny: 64.0 * f64::EPSILON * t_end.abs().max(settings.dt_s),
+            timer: StageTimer::new(settings.stage_timings),
+            wall: Duration::ZERO,
+            settings: settings.clone(),
+            sys,
+        })
+    }
+
+    /// The output columns, `t` first.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &SimState {
+        &self.state
+    }
+
+    /// The assembled system.
+    pub fn system(&self) -> &AssembledSystem<'m> {
+        &self.sys
+    }
+
+    /// Whether the run has ended (completed or diverged).
+    pub fn finished(&self) -> bool {
+        self.progress.status.is_some()
+    }
+
+    /// Everything needed to resume the run from here, bit for bit.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            state: self.state.clone(),
+            integrator: self.integrator.clone(),
+            workspace: self.sys.workspace().clone(),
+            progress: self.progress.clone(),
+        }
+    }
+
+    /// Resumes from `snapshot` (taken from a run of the same model, components and settings).
+    pub fn restore(&mut self, snapshot: &Snapshot) {
+        self.state = snapshot.state.clone();
+        self.integrator = snapshot.integrator.clone();
+        self.sys.set_workspace(snapshot.workspace.clone());
+        self.progress = snapshot.progress.clone();
+    }
+
+    /// Runs to the end, handing every sample to `recorders`, and returns the summary. A
+    /// divergence is not an error: it ends the run early with [`RunStatus::Diverged`], keeping
+    /// the samples so far. `progress` is called with the simulated time after every sample.
+    pub fn run(
+        &mut self,
+        recorders: &mut [&mut dyn Recorder],
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Summary, OutputError> {
+        self.run_until(f64::INFINITY, recorders, progress)?;
+        let summary = self.summary();
+        for r in recorders.iter_mut() {
+            r.finish(&summary)?;
+        }
+        Ok(summary)
+    }
+
+    /// Runs until the end or until the time reaches `t_stop` (at a step boundary at or after
+    /// it), handing samples to `recorders`; a later call goes on from there. Recorders are
+    /// begun at the first sample and not finished (see [`Simulation::run`]).
+    pub fn run_until(
+        &mut self,
+        t_stop: f64,
+        recorders: &mut [&mut dyn Recorder],
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(), OutputError> {
+        let start = Instant::now();
+        let result = self.loop_until(t_stop, recorders, progress);
+        self.wall += start.elapsed();
+        result
+    }
+
+    fn loop_until(
+        &mut self,
+        t_stop: f64,
+        recorders: &mut [&mut dyn Recorder],
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(), OutputError> {
+        if self.progress.first.is_none() {
+            let info = RunInfo {
+                model: self.sys.model(),
+                columns: &self.columns,
+            };
+            for r in recorders.iter_mut() {
+                r.begin(&info)?;
+            }
+            self.post_kinematics();
+            let first = self.record(recorders)?;
+            self.progress.first = Some(first);
+        }
+        while self.progress.status.is_none() && self.state.t < t_stop {
+            if self.t_end - self.state.t <= self.tiny {
+                self.progress.status = Some(RunStatus::Completed);
+                break;
+            }
+            self.step(recorders, progress)?;
+        }
+        Ok(())
+    }
+
+    /// One step through all stages.
+    fn step(
+        &mut self,
+        recorders: &mut [&mut dyn Recorder],
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(), OutputError> {
+        let t = self.state.t;
+        let target = self.progress.next_sample.min(self.t_end);
+        let h = self.settings.dt_s.min(target - t);
+        let evaluations_before = self.sys.timer.evaluation_total();
+        let start = self.timer.start();
+        let step = self.integrator.step(
+            &mut Stepping {
+                sys: &mut self.sys,
+                discrete: &self.state.discrete,
+                terrain: &self.state.terrain,
+            },
+            t,
+            &mut self.state.q,
+            &mut self.state.x,
+            h,
+        );
+        if let Some(start) = start {
+            // The integrator's own share: the step less the rate evaluations inside it.
+            let inside = self.sys.timer.evaluation_total() - evaluations_before;
+            self.timer
+                .add(Stage::Integrate, start.elapsed().saturating_sub(inside));
+        }
+        if let Some(status) = self.health_check(step) {
+            self.progress.status = Some(status);
+            return Ok(());
+        }
+        let start = self.timer.start();
+        self.post_kinematics();
+        self.after_step();
+        self.timer.stop(Stage::AfterStep, start);
+        let t = self.state.t;
+        if t >= self.progress.next_sample - self.tiny || self.t_end - t <= self.tiny {
+            let s = self.record(recorders)?;
+            self.runaway_check(&s);
+            self.progress.next_sample += self.settings.sample_interval_s;
+            progress(t);
+        }
+        Ok(())
+    }
+
+    /// Stage health check: the step's result, the components' errors and a finite state. On
+    /// success advances the time and the counters.
+    fn health_check(
+        &mut self,
+        step: Result<roverdyn_integrators::StepInfo, IntegrateError>,
+    ) -> Option<RunStatus> {
+        let t = self.state.t;
+        let target = self.progress.next_sample.min(self.t_end);
+        let dyn_error = self.sys.take_error();
+        // A component failure is the root cause of whatever follows from its poisoned rates; an
+        // adaptive step may also have recovered from it, so it only matters if the step failed.
+        let component_error = self.sys.take_component_error();
+        let info = match (step, dyn_error) {
+            (_, Some(e)) => {
+                let reason = component_error.unwrap_or_else(|| format!("dynamics failed: {e}"));
+                return Some(RunStatus::Diverged { t_s: t, reason });
+            }
+            (Err(e), None) => {
+                let reason = component_error.unwrap_or_else(|| format!("integrator failed: {e}"));
+                return Some(RunStatus::Diverged { t_s: t, reason });
+            }
+            (Ok(info), None) => info,
+        };
+        self.state.t = if (target - (t + info.dt)).abs() <= self.tiny {
+            target
+        } else {
+            t + info.dt
+        };
+        self.progress.steps += 1;
+        self.progress.rejected += u64::from(info.rejected);
+        let (q, x) = (&self.state.q, &self.state.x);
+        if let Some(i) = q.iter().chain(x.iter()).position(|e| !e.is_finite()) {
+            let reason =
+                component_error.unwrap_or_else(|| format!("state component {i} became non-finite"));
+            return Some(RunStatus::Diverged {
+                t_s: self.state.t,
+                reason,
+            });
+        }
+        None
+    }
+
+    /// The kinematics of the current state into the post-step workspace, once per step: the
+    /// after-step and record stages read them.
+    fn post_kinematics(&mut self) {
+        let start = self.timer.start();
+        let model = self.sys.model();
+        self.post.v.copy_from(&self.state.x.rows(0, model.nv()));
+        mb::forward_kinematics(model, &self.state.q, &mut self.post.ws);
+        mb::forward_velocities(model, &self.post.v, &mut self.post.ws);
+        self.timer.stop(Stage::Kinematics, start);
+    }
+
+    /// Stage after-step: every component's discrete update; the energy an update releases is
+    /// booked as dissipated, in the assembly's audit and in the component's ledger.
+    fn after_step(&mut self) {
+        let model = self.sys.model();
+        let layout = self.sys.layout().clone();
+        let SimState {
+            t,
+            q,
+            x,
+            discrete,
+            terrain,
+        } = &mut self.state;
+        let view = MechanismView {
+            t: *t,
+            model,
+            q,
+            v: &self.post.v,
+            ws: &self.post.ws,
+        };
+        let mut released = 0.0;
+        for (k, c) in self.sys.components_mut().iter_mut().enumerate() {
+            let states = ComponentStatesMut {
+                continuous: &mut x.as_mut_slice()[layout.component(k)],
+                discrete: &mut discrete[layout.discrete(k)],
+                terrain,
+            };
+            let e = c.after_step(&view, states);
+            x[layout.ledger_dissipated(k)] += e;
+            released += e;
+        }
+        x[layout.audit(Audit::Dissipated)] += released;
+    }
+
+    /// Stage record: measures the current state on the post-step kinematics, hands the row to
+    /// the recorders and updates the running extremes. Returns the sample.
+    fn record(&mut self, recorders: &mut [&mut dyn Recorder]) -> Result<Sample, OutputError> {
+        let start = self.timer.start();
+        let s = self.measure();
+        let first = self.progress.first.unwrap_or(s);
+        let residual = self.residual(&s, &first);
+        self.fill_row(&s, residual);
+        let row = SampleRow {
+            t: self.state.t,
+            values: &self.post.row,
+            ws: &self.post.ws,
+        };
+        for r in recorders.iter_mut() {
+            r.record(&row)?;
+        }
+        let p = &mut self.progress;
+        p.last_residual = residual;
+        p.max_residual = p.max_residual.max(residual.abs());
+        p.max_loop_m = p.max_loop_m.max(s.loop_m);
+        p.max_loop_rad = p.max_loop_rad.max(s.loop_rad);
+        self.timer.stop(Stage::Record, start);
+        Ok(s)
+    }
+
+    /// Energies and drift of the current state, with every component sampled once: its
+    /// signals and audit values go to the post-step buffers.
+    fn measure(&mut self) -> Sample {
+        let model = self.sys.model();
+        let layout = self.sys.layout().clone();
+        let post = &mut self.post;
+        let energy = mb::hamiltonian_after_kinematics(model, &self.state.q, &post.ws);
+        let drift = mb::constraint_violation_after_kinematics(model, &post.v, &mut post.ws);
+        post.signals.clear();
+        post.audit_values.clear();
+        post.stored.clear();
+        let view = MechanismView {
+            t: self.state.t,
+            model,
+            q: &self.state.q,
+            v: &post.v,
+            ws: &post.ws,
+        };
+        let x = &self.state.x;
+        for (k, c) in self.sys.components_mut().iter_mut().enumerate() {
+            let states = ComponentStates {
+                continuous: &x.as_slice()[layout.component(k)],
+                discrete: &self.state.discrete[layout.discrete(k)],
+                terrain: &self.state.terrain,
+            };
+            post.rates.clear();
+            post.rates.resize(c.n_states(), 0.0);
+            post.efforts.clear();
+            let sample = c.sample(
+                &view,
+                states,
+                &mut post.rates,
+                &mut post.efforts,
+                &mut post.signals,
+            );
+            let port_w = post.efforts.tau.dot(&post.v)
+                + mb::frame_port_power(&post.efforts.wrenches, &post.ws);
+            post.audit_values.extend([
+                port_w,
+                sample.power.supplied_w,
+                sample.power.dissipated_w,
+                sample.stored_j,
+                x[layout.ledger_supplied(k)],
+                x[layout.ledger_dissipated(k)],
+            ]);
+            post.stored.push(sample.stored_j);
+        }
+        // The potential includes the energy stored in the components (springs, inductors), so
+        // H = T + V is the assembly's Hamiltonian.
+        let stored: f64 = post.stored.iter().sum();
+        Sample {
+            kinetic: energy.kinetic_j,
+            potential: energy.potential_j() + stored,
+            gravity: energy.gravity_j,
+            loop_m: drift.position_m,
+            loop_rad: drift.rotation_rad,
+        }
+    }
+
+    /// The output row of the current state, in [`Simulation::columns`] order.
+    fn fill_row(&mut self, s: &Sample, residual: f64) {
+        let model = self.sys.model();
+        let layout = self.sys.layout();
+        let x = &self.state.x;
+        let post = &mut self.post;
+        let row = &mut post.row;
+        row.clear();
+        row.push(self.state.t);
+        push_joint_values(model, &self.state.q, &post.v, row);
+        row.extend([
+            s.kinetic,
+            s.potential,
+            residual,
+            x[layout.audit(Audit::Supplied)],
+            x[layout.audit(Audit::Dissipated)],
+            x[layout.audit(Audit::ConstraintWork)],
+            s.loop_m,
+        ]);
+        row.extend_from_slice(&post.signals);
+        row.extend_from_slice(&post.audit_values);
+    }
+
+    /// H − H₀ − ∫(P_in − P_diss + P_constraint) dt at sample `s` [J].
+    fn residual(&self, s: &Sample, first: &Sample) -> f64 {
+        let layout = self.sys.layout();
+        let x = &self.state.x;
+        let h0 = first.kinetic + first.potential;
+        (s.kinetic + s.potential - h0)
+            - (x[layout.audit(Audit::Supplied)] - x[layout.audit(Audit::Dissipated)]
+                + x[layout.audit(Audit::ConstraintWork)])
+    }
+
+    /// Ends the run as diverged if the audit residual exceeds its bound.
+    fn runaway_check(&mut self, s: &Sample) {
+        let Some(first) = self.progress.first else {
+            return;
+        };
+        let p = &mut self.progress;
+        p.gravity_exchange = p.gravity_exchange.max((s.gravity - first.gravity).abs());
+        let audit_start = self.sys.layout().audit(Audit::Supplied);
+        let scale = energy_scale(
+            &first,
+            p.gravity_exchange,
+            &self.state.x.as_slice()[audit_start..],
+        );
+        let residual = p.last_residual;
+        // A NaN residual is a runaway too, hence not `residual > limit`.
+        if !(residual.abs() <= self.settings.max_energy_growth * scale) {
+            p.status = Some(RunStatus::Diverged {
+                t_s: self.state.t,
+                reason: format!(
+                    "energy runaway: audit residual {residual:.3e} J exceeds {} × the run's energy scale {scale:.3e} J",
+                    self.settings.max_energy_growth
+                ),
+            });
+        }
+    }
+
+    /// Each component's supplied and dissipated energy so far and its stored energy now.
+    fn component_energies(&mut self) -> Vec<ComponentEnergy> {
+        self.post_kinematics();
+        let model = self.sys.model();
+        let layout = self.sys.layout().clone();
+        let view = MechanismView {
+            t: self.state.t,
+            model,
+            q: &self.state.q,
+            v: &self.post.v,
+            ws: &self.post.ws,
+        };
+        let x = &self.state.x;
+        self.sys
+            .components()
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let states = ComponentStates {
+                    continuous: &x.as_slice()[layout.component(k)],
+                    discrete: &self.state.discrete[layout.discrete(k)],
+                    terrain: &self.state.terrain,
+                };
+                ComponentEnergy {
+                    name: c.name().to_string(),
+                    supplied_j: x[layout.ledger_supplied(k)],
+                    dissipated_j: x[layout.ledger_dissipated(k)],
+                    stored_j: c.stored_energy(&view, states),
+                }
+            })
+            .collect()
+    }
+
+    /// The run's summary so far.
+    pub fn summary(&mut self) -> Summary {
+        let wall = self.wall.as_secs_f64();
+        let simulated = self.state.t - (self.t_end - self.settings.duration_s);
+        let components = self.component_energies();
+        let layout = self.sys.layout();
+        let x = &self.state.x;
+        let mechanism_dissipated_j = x[layout.audit(Audit::Dissipated)]
+            - components.iter().map(|c| c.dissipated_j).sum::<f64>();
+        let rate = |n: f64| if wall > 0.0 { n / wall } else { f64::INFINITY };
+        let p = &self.progress;
+        Summary {
+            status: p.status.clone().unwrap_or(RunStatus::Completed),
+            integrator: format!("{:?}", self.settings.integrator.kind),
+            steps: p.steps,
+            rejected_steps: p.rejected,
+            simulated_time_s: simulated,
+            wall_time_s: wall,
+            real_time_factor: rate(simulated),
+            steps_per_s: rate(p.steps as f64),
+            final_energy_residual_j: p.last_residual,
+            max_abs_energy_residual_j: p.max_residual,
+            constraint_work_j: x[layout.audit(Audit::ConstraintWork)],
+            max_loop_violation_m: p.max_loop_m,
+            max_loop_violation_rad: p.max_loop_rad,
+            components,
+            mechanism_dissipated_j,
+            stage_times: self.settings.stage_timings.then(|| self.stage_times()),
+        }
+    }
+
+    /// Wall time per stage so far: the rate-evaluation stages measured inside the integrator's
+    /// steps, the integrator's own share, and the loop's stages.
+    fn stage_times(&self) -> Vec<StageTime> {
+        let mut all = self.timer.clone();
+        for s in [
+            Stage::Kinematics,
+            Stage::Contacts,
+            Stage::Forces,
+            Stage::Dynamics,
+        ] {
+            all.add(s, self.sys.timer.total(s));
+        }
+        all.report()
+    }
+}
+
 /// Simulates the bare `model` from `initial`; see [`simulate_assembly`].
 pub fn simulate(
     model: &Model,
@@ -207,7 +811,7 @@ pub fn simulate(
 }
 
 /// Simulates `model` with `components` attached at its ports, from `initial`, and returns the
-/// samples and summary. A divergence is not an error: it ends the run early with
+/// samples (in memory) and summary. A divergence is not an error: it ends the run early with
 /// [`RunStatus::Diverged`], keeping the samples so far. `progress` is called with the simulated
 /// time after every sample.
 pub fn simulate_assembly<'m>(
@@ -217,168 +821,11 @@ pub fn simulate_assembly<'m>(
     settings: &RunSettings,
     progress: &mut dyn FnMut(f64),
 ) -> Result<RunOutcome, SetupError> {
-    validate(settings, model, initial)?;
-    check_assembly(model, &components)?;
-    let mut sys = AssembledSystem::new(model, components);
-    let mut ws = Workspace::new(model);
-    let mut integrator = Integrator::for_system(&settings.integrator, &sys)?;
-    let mut t = initial.t;
-    let mut q = initial.q.clone();
-    let mut x = sys.initial_x(&initial.v);
-    let audit = sys.audit_offset();
-
-    let t_end = initial.t + settings.duration_s;
-    let tiny = 64.0 * f64::EPSILON * t_end.abs().max(settings.dt_s);
-    let mut columns = column_names(model);
-    columns.extend(sys.signal_names());
-    let mut series = TimeSeries::new(columns);
-    let first = measure(&mut sys, &mut ws, t, &q, &x);
-    let h0 = first.kinetic + first.potential;
-    let mut tracker = Tracker::default();
-    tracker.record(&mut series, &mut sys, t, &q, &x, &first, h0);
-
-    let (mut steps, mut rejected) = (0_u64, 0_u64);
-    let mut status = RunStatus::Completed;
-    let mut next_sample = t + settings.sample_interval_s;
-    let mut gravity_exchange = 0.0_f64;
-    let start = Instant::now();
-    while t_end - t > tiny {
-        let target = next_sample.min(t_end);
-        let h = settings.dt_s.min(target - t);
-        let step = integrator.step(&mut sys, t, &mut q, &mut x, h);
-        let dyn_error = sys.take_error();
-        // A component failure is the root cause of whatever follows from its poisoned rates; an
-        // adaptive step may also have recovered from it, so it only matters if the step failed.
-        let component_error = sys.take_component_error();
-        let info = match (step, dyn_error) {
-            (_, Some(e)) => {
-                let reason = component_error.unwrap_or_else(|| format!("dynamics failed: {e}"));
-                status = RunStatus::Diverged { t_s: t, reason };
-                break;
-            }
-            (Err(e), None) => {
-                let reason = component_error.unwrap_or_else(|| format!("integrator failed: {e}"));
-                status = RunStatus::Diverged { t_s: t, reason };
-                break;
-            }
-            (Ok(info), None) => info,
-        };
-        t = if (target - (t + info.dt)).abs() <= tiny {
-            target
-        } else {
-            t + info.dt
-        };
-        steps += 1;
-        rejected += u64::from(info.rejected);
-        if let Some(i) = q.iter().chain(x.iter()).position(|e| !e.is_finite()) {
-            let reason =
-                component_error.unwrap_or_else(|| format!("state component {i} became non-finite"));
-            status = RunStatus::Diverged { t_s: t, reason };
-            break;
-        }
-        sys.after_step(t, &q, &mut x);
-        if t >= next_sample - tiny || t_end - t <= tiny {
-            let s = measure(&mut sys, &mut ws, t, &q, &x);
-            let residual = tracker.record(&mut series, &mut sys, t, &q, &x, &s, h0);
-            gravity_exchange = gravity_exchange.max((s.gravity - first.gravity).abs());
-            let scale = energy_scale(&first, gravity_exchange, &x.as_slice()[audit..]);
-            // A NaN residual is a runaway too, hence not `residual > limit`.
-            let within = residual.abs() <= settings.max_energy_growth * scale;
-            if !within {
-                status = RunStatus::Diverged {
-                    t_s: t,
-                    reason: format!(
-                        "energy runaway: audit residual {residual:.3e} J exceeds {} × the run's energy scale {scale:.3e} J",
-                        settings.max_energy_growth
-                    ),
-                };
-                break;
-            }
-            next_sample += settings.sample_interval_s;
-            progress(t);
-        }
-    }
-    let wall = start.elapsed().as_secs_f64();
-    let simulated = t - initial.t;
-    let components = sys.component_energies(t, &q, &x);
-    let mechanism_dissipated_j = x[audit + Audit::Dissipated as usize]
-        - components.iter().map(|c| c.dissipated_j).sum::<f64>();
-    let summary = Summary {
-        status,
-        integrator: format!("{:?}", settings.integrator.kind),
-        steps,
-        rejected_steps: rejected,
-        simulated_time_s: simulated,
-        wall_time_s: wall,
-        real_time_factor: if wall > 0.0 {
-            simulated / wall
-        } else {
-            f64::INFINITY
-        },
-        steps_per_s: if wall > 0.0 {
-            steps as f64 / wall
-        } else {
-            f64::INFINITY
-        },
-        final_energy_residual_j: tracker.last_residual,
-        max_abs_energy_residual_j: tracker.max_residual,
-        constraint_work_j: x[audit + Audit::ConstraintWork as usize],
-        max_loop_violation_m: tracker.max_loop_m,
-        max_loop_violation_rad: tracker.max_loop_rad,
-        components,
-        mechanism_dissipated_j,
-    };
-    Ok(RunOutcome { series, summary })
-}
-
-/// Running extremes over the samples.
-#[derive(Default)]
-struct Tracker {
-    last_residual: f64,
-    max_residual: f64,
-    max_loop_m: f64,
-    max_loop_rad: f64,
-}
-
-impl Tracker {
-    /// Appends one row and returns the audit residual at this sample.
-    #[allow(clippy::too_many_arguments)]
-    fn record(
-        &mut self,
-        series: &mut TimeSeries,
-        sys: &mut AssembledSystem<'_>,
-        t: f64,
-        q: &DVector<f64>,
-        x: &DVector<f64>,
-        s: &Sample,
-        h0: f64,
-    ) -> f64 {
-        let model = sys.model();
-        let nv = model.nv();
-        let audit = sys.audit_offset();
-        let supplied = x[audit + Audit::Supplied as usize];
-        let dissipated = x[audit + Audit::Dissipated as usize];
-        let constraint = x[audit + Audit::ConstraintWork as usize];
-        let residual = (s.kinetic + s.potential - h0) - (supplied - dissipated + constraint);
-        let mut row = Vec::with_capacity(series.columns.len());
-        row.push(t);
-        let v = x.rows(0, nv).into_owned();
-        push_joint_values(model, q, &v, &mut row);
-        row.extend([
-            s.kinetic,
-            s.potential,
-            residual,
-            supplied,
-            dissipated,
-            constraint,
-            s.loop_m,
-        ]);
-        sys.signals(t, q, x, &mut row);
-        series.rows.push(row);
-        self.last_residual = residual;
-        self.max_residual = self.max_residual.max(residual.abs());
-        self.max_loop_m = self.max_loop_m.max(s.loop_m);
-        self.max_loop_rad = self.max_loop_rad.max(s.loop_rad);
-        residual
-    }
+    let mut sim = Simulation::new(model, components, initial, settings)?;
+    let mut series = SeriesRecorder::default();
+    let summary = sim.run(&mut [&mut series], progress)?;
+    Ok(RunOutcome {
+        series: series.into_series(),
+        summary,
+    })
 }

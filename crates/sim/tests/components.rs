@@ -10,6 +10,7 @@ use roverdyn_sim::{
     Component, ComponentPower, Gives, MechanismView, PortEfforts, PortRef, PortUse, SetupError,
     simulate_assembly,
 };
+use roverdyn_system::ComponentStates;
 
 /// A Maxwell element (spring k in series with damper c) between the world and joint `joint`,
 /// plus a constant torque source `tau0`. State: the spring's deflection s.
@@ -35,10 +36,11 @@ impl Component for MaxwellAndSource {
     fn evaluate(
         &mut self,
         view: &MechanismView<'_>,
-        s: &[f64],
+        s: ComponentStates<'_>,
         ds: &mut [f64],
         e: &mut PortEfforts,
     ) -> ComponentPower {
+        let s = s.continuous;
         let qd = view.v[self.dof];
         let force = self.k * s[0];
         ds[0] = qd - force / self.c;
@@ -49,14 +51,14 @@ impl Component for MaxwellAndSource {
             dissipated_w: self.c * damper_rate * damper_rate,
         }
     }
-    fn stored_energy(&self, _view: &MechanismView<'_>, s: &[f64]) -> f64 {
-        0.5 * self.k * s[0] * s[0]
+    fn stored_energy(&self, _view: &MechanismView<'_>, s: ComponentStates<'_>) -> f64 {
+        0.5 * self.k * s.continuous[0] * s.continuous[0]
     }
     fn signal_names(&self) -> Vec<String> {
         vec!["deflection".into()]
     }
-    fn signals(&self, _view: &MechanismView<'_>, s: &[f64], out: &mut Vec<f64>) {
-        out.push(s[0]);
+    fn signals(&self, _view: &MechanismView<'_>, s: ComponentStates<'_>, out: &mut Vec<f64>) {
+        out.push(s.continuous[0]);
     }
 }
 
@@ -167,7 +169,7 @@ impl Component for Misfit {
     fn evaluate(
         &mut self,
         _: &MechanismView<'_>,
-        _: &[f64],
+        _: ComponentStates<'_>,
         _: &mut [f64],
         _: &mut PortEfforts,
     ) -> ComponentPower {
@@ -229,7 +231,7 @@ impl Component for FailsLater {
     fn evaluate(
         &mut self,
         view: &MechanismView<'_>,
-        _: &[f64],
+        _: ComponentStates<'_>,
         _: &mut [f64],
         e: &mut PortEfforts,
     ) -> ComponentPower {

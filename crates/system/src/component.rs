@@ -8,6 +8,7 @@
 //! advances with the mechanism, and it reports its stored energy and the power its sources
 //! supply and its resistors dissipate, so the whole assembly can be audited.
 
+use crate::terrain_state::TerrainState;
 use nalgebra::DVector;
 use roverdyn_multibody::{ExternalWrench, FramePort, Model, Workspace};
 use roverdyn_spatial::Twist;
@@ -58,6 +59,59 @@ impl PortEfforts {
         self.tau.fill(0.0);
         self.wrenches.clear();
     }
+}
+
+/// A component's share of the simulation state, as a stage hands it over (read only).
+#[derive(Debug, Clone, Copy)]
+pub struct ComponentStates<'a> {
+    /// Its continuous states, integrated with the mechanism, length [`Component::n_states`].
+    pub continuous: &'a [f64],
+    /// Its discrete states, changed only in `after_step` (warm starts), length
+    /// [`Component::n_discrete`].
+    pub discrete: &'a [f64],
+    /// The terrain's changing state, shared by all components.
+    pub terrain: &'a TerrainState,
+}
+
+/// A component's share of the simulation state, writable, for `after_step`.
+#[derive(Debug)]
+pub struct ComponentStatesMut<'a> {
+    /// Its continuous states.
+    pub continuous: &'a mut [f64],
+    /// Its discrete states.
+    pub discrete: &'a mut [f64],
+    /// The terrain's changing state, shared by all components (writes must commute between
+    /// components, so the order of their `after_step` calls does not matter).
+    pub terrain: &'a mut TerrainState,
+}
+
+impl ComponentStatesMut<'_> {
+    /// The same states, read only.
+    pub fn as_ref(&self) -> ComponentStates<'_> {
+        ComponentStates {
+            continuous: self.continuous,
+            discrete: self.discrete,
+            terrain: self.terrain,
+        }
+    }
+}
+
+/// The stage of the step a component's evaluation belongs to, for the stage timers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ComponentStage {
+    /// Contact detection and contact forces (wheels against terrain and obstacles).
+    Contacts,
+    /// Every other effort: drivetrains, controllers, servos.
+    Forces,
+}
+
+/// What a component reports at a sample time, from one evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ComponentSample {
+    /// Its power terms at this instant.
+    pub power: ComponentPower,
+    /// Energy it stores at this instant [J].
+    pub stored_j: f64,
 }
 
 /// Power a component exchanges with the outside of the assembly at one instant [W].
@@ -120,15 +174,25 @@ impl PortUse {
 
 /// A subsystem attached to the mechanism's ports.
 ///
+/// A component is part of the model: what changes during a run (its continuous states, its
+/// discrete states, the terrain state) is handed to it by the stages, so an evaluation is a pure
+/// function of the state and a run can be snapshotted and resumed. It may keep scratch buffers
+/// and a pending error message, nothing that changes results.
+///
 /// Energy contract: with `H_c` = [`Component::stored_energy`] and `P_port` the power the
 /// component delivers into the mechanism through its efforts,
 /// `dH_c/dt = supplied_w − dissipated_w − P_port`. The assembly's audit relies on it.
-pub trait Component {
+pub trait Component: Send {
     /// A name for messages and output columns.
     fn name(&self) -> &str;
 
     /// The ports this component drives.
     fn ports(&self) -> Vec<PortUse>;
+
+    /// The stage its evaluation is timed in.
+    fn stage(&self) -> ComponentStage {
+        ComponentStage::Forces
+    }
 
     /// Number of continuous states it carries.
     fn n_states(&self) -> usize {
@@ -140,26 +204,43 @@ pub trait Component {
         let _ = out;
     }
 
-    /// Adds its efforts to `efforts`, writes its state rates to `rates`, and returns its power
-    /// terms. `states` and `rates` have length `n_states`.
+    /// Number of discrete states it carries: values changed only in `after_step` that later
+    /// evaluations read (a contact's warm start).
+    fn n_discrete(&self) -> usize {
+        0
+    }
+
+    /// Writes its initial discrete states into `out` (length `n_discrete`).
+    fn initial_discrete(&self, out: &mut [f64]) {
+        let _ = out;
+    }
+
+    /// Adds what it needs to the initial terrain state (a rut map and its user id in it).
+    fn prepare_terrain(&self, terrain: &mut TerrainState) -> Result<(), String> {
+        let _ = terrain;
+        Ok(())
+    }
+
+    /// Adds its efforts to `efforts`, writes its continuous state rates to `rates`, and returns
+    /// its power terms. `rates` has length `n_states`.
     fn evaluate(
         &mut self,
         view: &MechanismView<'_>,
-        states: &[f64],
+        states: ComponentStates<'_>,
         rates: &mut [f64],
         efforts: &mut PortEfforts,
     ) -> ComponentPower;
 
     /// Energy it stores at this instant [J] (springs, inductors, rotor inertias).
-    fn stored_energy(&self, view: &MechanismView<'_>, states: &[f64]) -> f64 {
+    fn stored_energy(&self, view: &MechanismView<'_>, states: ComponentStates<'_>) -> f64 {
         let _ = (view, states);
         0.0
     }
 
-    /// Called after every accepted step, for discrete updates (contact switching, soil memory).
-    /// Returns the energy the update removed from the component's stored energy, which the audit
-    /// books as dissipated [J].
-    fn after_step(&mut self, view: &MechanismView<'_>, states: &mut [f64]) -> f64 {
+    /// Called after every accepted step, for discrete updates (contact switching, warm starts,
+    /// soil memory). Returns the energy the update removed from the component's stored energy,
+    /// which the audit books as dissipated [J].
+    fn after_step(&mut self, view: &MechanismView<'_>, states: ComponentStatesMut<'_>) -> f64 {
         let _ = (view, states);
         0.0
     }
@@ -177,8 +258,29 @@ pub trait Component {
     }
 
     /// Values of [`Component::signal_names`] at this instant.
-    fn signals(&self, view: &MechanismView<'_>, states: &[f64], out: &mut Vec<f64>) {
+    fn signals(&self, view: &MechanismView<'_>, states: ComponentStates<'_>, out: &mut Vec<f64>) {
         let _ = (view, states, out);
+    }
+
+    /// Everything the record stage needs at a sample time: the efforts (added to `efforts`),
+    /// the power terms, the stored energy and the signals (appended to `signals`). The default
+    /// calls [`Component::evaluate`], [`Component::stored_energy`] and [`Component::signals`];
+    /// a component whose evaluation is costly gives all of them from one evaluation. `rates` is
+    /// scratch of length `n_states`.
+    fn sample(
+        &mut self,
+        view: &MechanismView<'_>,
+        states: ComponentStates<'_>,
+        rates: &mut [f64],
+        efforts: &mut PortEfforts,
+        signals: &mut Vec<f64>,
+    ) -> ComponentSample {
+        let power = self.evaluate(view, states, rates, efforts);
+        self.signals(view, states, signals);
+        ComponentSample {
+            power,
+            stored_j: self.stored_energy(view, states),
+        }
     }
 }
 

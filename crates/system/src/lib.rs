@@ -6,8 +6,10 @@
 //! [`check_assembly`] verifies every connection's dimension, domain and causality before a run.
 
 mod component;
+pub mod terrain_state;
 
 pub use component::{
-    AssemblyError, Component, ComponentPower, Gives, MechanismView, PortEfforts, PortRef, PortUse,
-    check_assembly,
+    AssemblyError, Component, ComponentPower, ComponentSample, ComponentStage, ComponentStates,
+    ComponentStatesMut, Gives, MechanismView, PortEfforts, PortRef, PortUse, check_assembly,
 };
+pub use terrain_state::{Footprint, RutMap, TerrainState};

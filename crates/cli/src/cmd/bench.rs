@@ -2,7 +2,7 @@
 //! printed as a table. Without arguments it measures every mechanism example in `examples/`.
 //! Build with `--release` for meaningful numbers.
 
-use roverdyn_sim::{RunSettings, RunStatus, simulate_assembly};
+use roverdyn_sim::{RunStatus, simulate_assembly};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -30,14 +30,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     for file in files {
         let scenario = load_scenario(Some(&file))?;
         let s = &scenario.settings;
-        let settings = RunSettings {
-            duration_s: s.duration_s,
-            dt_s: s.dt_s,
-            integrator: s.integrator_settings(),
-            // Sample once at the end: the table measures the dynamics, not the output.
-            sample_interval_s: s.duration_s,
-            max_energy_growth: 10.0,
-        };
+        // Sample once at the end: the table measures the dynamics, not the output.
+        let settings = super::run_settings(s).sampled_every(s.duration_s);
         let mut best: Option<roverdyn_sim::Summary> = None;
         for _ in 0..args.repeat.max(1) {
             let components = scenario

@@ -26,6 +26,13 @@ pub fn load_scenario(path: Option<&Path>) -> anyhow::Result<Scenario> {
     loaded.map_err(|e| Failure::BadInput.wrap(e))
 }
 
+/// The run settings of a scenario: its step, span, method and sampling, with the simulator's
+/// defaults for the rest. The one place a scenario's settings become a run's.
+pub fn run_settings(s: &roverdyn_scenario::SimSettings) -> roverdyn_sim::RunSettings {
+    roverdyn_sim::RunSettings::new(s.duration_s, s.dt_s, s.integrator_settings())
+        .sampled_every(s.sample_interval_s)
+}
+
 /// Failure classes that map to exit codes; attach one with `anyhow::Error::context`-free
 /// construction: `return Err(Failure::BadInput.wrap(err))`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,17 +1,17 @@
-//! `roverdyn run [SCENARIO] --out DIR`: simulate and write `timeseries.csv` and `summary.json`.
+//! `roverdyn run [SCENARIO] --out DIR`: simulate and write `timeseries.csv`, `summary.json`,
+//! and the body poses with their scene (`poses.csv`, `scene.json`).
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use roverdyn_scenario::Scenario;
-use roverdyn_sim::{RunSettings, RunStatus, simulate_assembly, write_csv, write_json};
+use roverdyn_sim::{
+    CsvRecorder, PoseRecorder, Recorder, RunStatus, Simulation, Summary, SummaryRecorder,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
 
 use super::{Failure, load_scenario};
-
-/// Energy-runaway threshold: the audit residual may not exceed this many times the run's energy
-/// scale. A healthy run stays many orders of magnitude below it.
-const MAX_ENERGY_GROWTH: f64 = 10.0;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -23,6 +23,9 @@ pub struct Args {
     /// Do not draw a progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Print the wall time spent in each stage of the step.
+    #[arg(long)]
+    timings: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -31,32 +34,34 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         model,
         initial_state,
         settings,
+        spec,
         ..
     } = &scenario;
-    let run_settings = RunSettings {
-        duration_s: settings.duration_s,
-        dt_s: settings.dt_s,
-        integrator: settings.integrator_settings(),
-        sample_interval_s: settings.sample_interval_s,
-        max_energy_growth: MAX_ENERGY_GROWTH,
-    };
+    let mut run_settings = super::run_settings(settings);
+    run_settings.stage_timings = args.timings;
     let components = scenario
         .components()
         .map_err(|e| Failure::BadInput.wrap(e))?;
+    // The folder is made before the run, so an unwritable output fails at once.
+    roverdyn_sim::output::ensure_dir(&args.out).map_err(|e| Failure::Output.wrap(e))?;
+    let mut sim = Simulation::new(model, components, initial_state, &run_settings)
+        .map_err(|e| Failure::BadInput.wrap(e))?;
+    let mut csv = CsvRecorder::new(args.out.join("timeseries.csv"));
+    let mut poses = PoseRecorder::new(
+        args.out.join("poses.csv"),
+        args.out.join("scene.json"),
+        spec.scene(),
+    );
+    let mut summary_file = SummaryRecorder::new(args.out.join("summary.json"));
     let bar = progress_bar(settings.duration_s, args.quiet);
-    let outcome = simulate_assembly(model, components, initial_state, &run_settings, &mut |t| {
-        bar.set_position((t * 1e3) as u64)
-    })
-    .map_err(|e| Failure::BadInput.wrap(e))?;
+    let started = Instant::now();
+    let recorders: &mut [&mut dyn Recorder] = &mut [&mut csv, &mut poses, &mut summary_file];
+    let s = sim
+        .run(recorders, &mut |t| bar.set_position((t * 1e3) as u64))
+        .map_err(|e| Failure::Output.wrap(e))?;
+    let total_s = started.elapsed().as_secs_f64();
     bar.finish_and_clear();
 
-    roverdyn_sim::output::ensure_dir(&args.out).map_err(|e| Failure::Output.wrap(e))?;
-    write_csv(&args.out.join("timeseries.csv"), &outcome.series)
-        .map_err(|e| Failure::Output.wrap(e))?;
-    write_json(&args.out.join("summary.json"), &outcome.summary)
-        .map_err(|e| Failure::Output.wrap(e))?;
-
-    let s = &outcome.summary;
     println!(
         "{}: {} steps, {:.3} s simulated in {:.3} s (real-time factor {:.1}), energy residual {:.3e} J, loop drift {:.3e} m",
         args.out.display(),
@@ -67,8 +72,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         s.final_energy_residual_j,
         s.max_loop_violation_m
     );
+    if args.timings {
+        print_timings(&s, total_s);
+    }
     if !args.quiet {
-        print_ledger(s);
+        print_ledger(&s);
     }
     match &s.status {
         RunStatus::Completed => Ok(ExitCode::SUCCESS),
@@ -79,8 +87,35 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
 }
 
+/// The stage table: wall time per stage, its share of the loop, and µs per step.
+fn print_timings(s: &Summary, total_s: f64) {
+    let Some(stages) = &s.stage_times else {
+        return;
+    };
+    let sum: f64 = stages.iter().map(|t| t.seconds).sum();
+    let steps = s.steps.max(1) as f64;
+    println!("stage timings ({} steps):", s.steps);
+    println!(
+        "  {:<18} {:>10} {:>8} {:>12}",
+        "stage", "wall [s]", "share", "µs / step"
+    );
+    for t in stages {
+        println!(
+            "  {:<18} {:>10.4} {:>7.1}% {:>12.3}",
+            t.stage,
+            t.seconds,
+            100.0 * t.seconds / sum.max(f64::MIN_POSITIVE),
+            1e6 * t.seconds / steps
+        );
+    }
+    println!(
+        "  {:<18} {:>10.4}   (loop wall time {:.4} s, with output {:.4} s)",
+        "sum of stages", sum, s.wall_time_s, total_s
+    );
+}
+
 /// Where the energy came from and went, one line per component that moved any.
-fn print_ledger(s: &roverdyn_sim::Summary) {
+fn print_ledger(s: &Summary) {
     let moved: Vec<_> = s
         .components
         .iter()

@@ -18,13 +18,12 @@ pub mod rig;
 pub const G: f64 = 9.81;
 
 pub fn rk4(duration_s: f64, dt_s: f64, sample_interval_s: f64) -> RunSettings {
-    RunSettings {
+    RunSettings::new(
         duration_s,
         dt_s,
-        integrator: IntegratorSettings::new(IntegratorKind::Rk4),
-        sample_interval_s,
-        max_energy_growth: 10.0,
-    }
+        IntegratorSettings::new(IntegratorKind::Rk4),
+    )
+    .sampled_every(sample_interval_s)
 }
 
 /// A solid sphere (I = 2/5 m r²) on a free joint, gravity `g_w`.

@@ -12,7 +12,9 @@ use roverdyn_contact::WheelContact;
 use roverdyn_multibody::{JointKind, JointSpec, Model, ModelBuilder, State};
 use roverdyn_sim::{RunOutcome, RunStatus, TimeSeries, simulate_assembly};
 use roverdyn_spatial::{Pose, SpatialInertia};
-use roverdyn_system::{Component, ComponentPower, MechanismView, PortEfforts, PortUse};
+use roverdyn_system::{
+    Component, ComponentPower, ComponentStates, MechanismView, PortEfforts, PortUse,
+};
 
 /// Holds a joint rate at `target` (at `−target` from `reverse_at_s` on) with
 /// `τ = kp e + ki ∫e` (an ideal source: supplies τ q̇).
@@ -52,12 +54,12 @@ impl Component for Servo {
     fn evaluate(
         &mut self,
         view: &MechanismView<'_>,
-        states: &[f64],
+        states: ComponentStates<'_>,
         rates: &mut [f64],
         efforts: &mut PortEfforts,
     ) -> ComponentPower {
         let rate = view.v[self.dof];
-        let tau = self.effort(view.t, rate, states[0]);
+        let tau = self.effort(view.t, rate, states.continuous[0]);
         rates[0] = self.target_at(view.t) - rate;
         efforts.tau[self.dof] += tau;
         ComponentPower {
@@ -68,8 +70,8 @@ impl Component for Servo {
     fn signal_names(&self) -> Vec<String> {
         vec!["effort".into()]
     }
-    fn signals(&self, view: &MechanismView<'_>, states: &[f64], out: &mut Vec<f64>) {
-        out.push(self.effort(view.t, view.v[self.dof], states[0]));
+    fn signals(&self, view: &MechanismView<'_>, states: ComponentStates<'_>, out: &mut Vec<f64>) {
+        out.push(self.effort(view.t, view.v[self.dof], states.continuous[0]));
     }
 }
 

@@ -556,13 +556,12 @@ fn run_one(
             .into_iter()
             .map(|s| Box::new(s) as Box<dyn Component>),
     );
-    let settings = RunSettings {
-        duration_s: rig.duration_s,
-        dt_s: rig.dt_s,
-        integrator: IntegratorSettings::new(IntegratorKind::Rk4),
-        sample_interval_s: rig.dt_s.max(0.01),
-        max_energy_growth: 10.0,
-    };
+    let settings = RunSettings::new(
+        rig.duration_s,
+        rig.dt_s,
+        IntegratorSettings::new(IntegratorKind::Rk4),
+    )
+    .sampled_every(rig.dt_s.max(0.01));
     let out = simulate_assembly(model, components, &s0, &settings, &mut |_| {})
         .map_err(|e| invalid("run", e.to_string()))?;
     if let RunStatus::Diverged { t_s, reason } = &out.summary.status {

@@ -1,6 +1,8 @@
 //! A PI velocity servo at a 1-DoF joint port, the imposed motions of a single-wheel test rig.
 
-use roverdyn_system::{Component, ComponentPower, MechanismView, PortEfforts, PortUse};
+use roverdyn_system::{
+    Component, ComponentPower, ComponentStates, MechanismView, PortEfforts, PortUse,
+};
 
 /// Holds joint `joint`'s rate at `target` with `τ = kp e + ki ∫e`, `e = target − q̇`.
 ///
@@ -38,12 +40,12 @@ impl Component for VelocityServo {
     fn evaluate(
         &mut self,
         view: &MechanismView<'_>,
-        states: &[f64],
+        states: ComponentStates<'_>,
         rates: &mut [f64],
         efforts: &mut PortEfforts,
     ) -> ComponentPower {
         let rate = view.v[self.dof];
-        let tau = self.effort(rate, states[0]);
+        let tau = self.effort(rate, states.continuous[0]);
         rates[0] = self.target - rate;
         efforts.tau[self.dof] += tau;
         ComponentPower {
@@ -56,7 +58,7 @@ impl Component for VelocityServo {
         vec!["effort".into()]
     }
 
-    fn signals(&self, view: &MechanismView<'_>, states: &[f64], out: &mut Vec<f64>) {
-        out.push(self.effort(view.v[self.dof], states[0]));
+    fn signals(&self, view: &MechanismView<'_>, states: ComponentStates<'_>, out: &mut Vec<f64>) {
+        out.push(self.effort(view.v[self.dof], states.continuous[0]));
     }
 }

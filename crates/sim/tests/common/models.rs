@@ -23,13 +23,7 @@ pub fn settings(
     let mut integrator = IntegratorSettings::new(kind);
     integrator.rtol = 1e-10;
     integrator.atol = 1e-12;
-    RunSettings {
-        duration_s,
-        dt_s,
-        integrator,
-        sample_interval_s,
-        max_energy_growth: 10.0,
-    }
+    RunSettings::new(duration_s, dt_s, integrator).sampled_every(sample_interval_s)
 }
 
 /// A point mass `m` on a massless rod of length `l` hinged about world y; q = 0 hangs down.

@@ -1,13 +1,14 @@
-//! The terrain memory map of a `[contact]` section: multi-pass soil (issue 5, item 2).
+//! The terrain's changing state, shared by every contact of a run: the multi-pass rut map
+//! (issue 5, item 2). It is part of the simulation state (snapshotted with it); contacts read it
+//! during rate evaluations and write it only in `after_step`, from the accepted state, so an
+//! evaluation stays a pure function of the state. A deformable height field (ruts and berms that
+//! change the surface itself) belongs here too, beside the rut map: contacts would read it as an
+//! offset of their environment surface and the after-step stage would write it.
 //!
-//! A regular grid of square cells of side `cell_m` over the world's (x, y) stores per cell the
-//! deepest plastic sinkage the soil has reached ([`SoilMemory`]). Every wong-reece wheel of the
-//! section holds a handle to the same map, so a following wheel rolls in the leading wheel's rut
-//! and reloads along seed eq. (C.4).
-//!
-//! Design: the map is an `Rc<RefCell<..>>` shared by the section's [`crate::WheelContact`]s
-//! (components are single-threaded). Evaluations only read it; only `after_step` writes it, from
-//! the accepted state, so an evaluation stays a pure function of the state.
+//! The rut map is a regular grid of square cells of side `cell_m` over the world's (x, y). Per
+//! cell it stores the deepest plastic sinkage the soil has reached, so a following wheel rolls in
+//! the leading wheel's rut and reloads along seed eq. (C.4). Each wheel that uses it has a user
+//! id, given when the scenario is built (file order).
 //!
 //! A wheel must not reload on the rut it is digging right now: under a rolling wheel the soil
 //! ahead is the one it compresses. So a cell a wheel is pressing is *pending* for that wheel: the
@@ -19,14 +20,35 @@
 //! Writes take maxima, which commute, so the map does not depend on the order in which the
 //! wheels' `after_step` run; storage is a `BTreeMap` (sparse, ordered: deterministic).
 //!
-//! Energy: the memory is the soil's plastic state, not an energy store. The Wong-Reece model
-//! stores nothing and dissipates all the power it takes from the port, on virgin soil and on a
-//! rut alike; an update of the map removes no stored energy.
+//! Energy: the memory is the soil's plastic state, not an energy store; an update of the map
+//! removes no stored energy.
 
-use roverdyn_terramechanics::SoilMemory;
-use std::cell::RefCell;
 use std::collections::{BTreeMap, BTreeSet};
-use std::rc::Rc;
+
+/// The terrain's changing state in a run; empty (no memory) by default.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TerrainState {
+    /// The multi-pass rut map, if any component asked for one.
+    pub ruts: Option<RutMap>,
+}
+
+impl TerrainState {
+    /// Makes sure a rut map of cell side `cell_m` exists and knows user `user`. Two users asking
+    /// for different cell sizes is an error (they would not share one map).
+    pub fn require_ruts(&mut self, cell_m: f64, user: usize) -> Result<(), String> {
+        let map = self.ruts.get_or_insert_with(|| RutMap::new(cell_m));
+        if map.cell_m != cell_m {
+            return Err(format!(
+                "the terrain memory has cells of {} m, this wheel asks for {cell_m} m",
+                map.cell_m
+            ));
+        }
+        if map.pressed.len() <= user {
+            map.pressed.resize(user + 1, BTreeSet::new());
+        }
+        Ok(())
+    }
+}
 
 /// A cell index: `(floor(x / cell_m), floor(y / cell_m))`.
 pub type CellKey = (i64, i64);
@@ -34,8 +56,8 @@ pub type CellKey = (i64, i64);
 /// One cell's memory.
 #[derive(Debug, Clone, Default, PartialEq)]
 struct Cell {
-    /// Depth left by patches that have left the cell.
-    committed: SoilMemory,
+    /// Depth left by patches that have left the cell [m].
+    committed: f64,
     /// Depth of the wheels pressing the cell now, by wheel id (ascending).
     pending: Vec<(usize, f64)>,
 }
@@ -46,16 +68,8 @@ impl Cell {
         self.pending
             .iter()
             .filter(|(u, _)| *u != user)
-            .fold(self.committed.max_sinkage_m, |a, (_, z)| a.max(*z))
+            .fold(self.committed, |a, (_, z)| a.max(*z))
     }
-}
-
-#[derive(Debug, Default)]
-struct Grid {
-    cell_m: f64,
-    cells: BTreeMap<CellKey, Cell>,
-    /// The cells each wheel is pressing, by wheel id.
-    pressed: Vec<BTreeSet<CellKey>>,
 }
 
 /// A rectangular patch on the terrain, in world coordinates.
@@ -131,69 +145,71 @@ fn for_each_row(cell_m: f64, f: &Footprint, mut row: impl FnMut(i64, i64, i64)) 
     }
 }
 
-/// A handle to a section's terrain memory; clones share the same map.
-#[derive(Debug, Clone)]
-pub struct TerrainMemory {
-    grid: Rc<RefCell<Grid>>,
+/// The rut map: per cell the deepest sinkage reached, and the cells each user presses now.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RutMap {
+    cell_m: f64,
+    cells: BTreeMap<CellKey, Cell>,
+    /// The cells each user is pressing, by user id.
+    pressed: Vec<BTreeSet<CellKey>>,
 }
 
-impl TerrainMemory {
+impl RutMap {
     /// An empty map (virgin soil everywhere) with square cells of side `cell_m` (> 0, checked
     /// by the section's spec).
     pub fn new(cell_m: f64) -> Self {
         Self {
-            grid: Rc::new(RefCell::new(Grid {
-                cell_m,
-                ..Grid::default()
-            })),
+            cell_m,
+            ..Self::default()
         }
     }
 
     /// The cell side [m].
     pub fn cell_m(&self) -> f64 {
-        self.grid.borrow().cell_m
+        self.cell_m
     }
 
-    /// Registers a wheel and returns its id (ids count up in registration order).
-    pub fn register(&self) -> usize {
-        let mut g = self.grid.borrow_mut();
-        g.pressed.push(BTreeSet::new());
-        g.pressed.len() - 1
+    /// Registers a user and returns its id (ids count up in registration order).
+    pub fn register(&mut self) -> usize {
+        self.pressed.push(BTreeSet::new());
+        self.pressed.len() - 1
     }
 
-    /// The cells a footprint covers, as a set (for the writes in `after_step`).
+    /// The cells a footprint covers, as a set (for the writes in `record`).
     pub fn cells(&self, f: &Footprint) -> BTreeSet<CellKey> {
         let mut out = BTreeSet::new();
-        for_each_row(self.cell_m(), f, |i, j0, j1| {
+        for_each_row(self.cell_m, f, |i, j0, j1| {
             out.extend((j0..=j1).map(|j| (i, j)));
         });
         out
     }
 
-    /// The memory wheel `user` reloads on under footprint `f`: the deepest rut among the cells
-    /// it covers, its own pending cells excluded (see the module docs). Allocation-free: one
-    /// ordered range query per cell column.
-    pub fn read(&self, user: usize, f: &Footprint) -> SoilMemory {
-        let g = self.grid.borrow();
-        let mut m = SoilMemory::default();
-        for_each_row(g.cell_m, f, |i, j0, j1| {
-            for (_, c) in g.cells.range((i, j0)..=(i, j1)) {
-                m.record(c.seen_by(user));
+    /// The depth user `user` reloads on under footprint `f` [m]: the deepest rut among the
+    /// cells it covers, its own pending cells excluded (see the module docs); 0 on virgin soil.
+    /// Allocation-free: one ordered range query per cell column.
+    pub fn read(&self, user: usize, f: &Footprint) -> f64 {
+        let mut deepest = 0.0_f64;
+        for_each_row(self.cell_m, f, |i, j0, j1| {
+            for (_, c) in self.cells.range((i, j0)..=(i, j1)) {
+                let z = c.seen_by(user);
+                if z.is_finite() {
+                    deepest = deepest.max(z);
+                }
             }
         });
-        m
+        deepest
     }
 
-    /// Records an accepted step of wheel `user` pressing the cells under `line` (the contact
+    /// Records an accepted step of user `user` pressing the cells under `line` (the contact
     /// line across the rim) down to `sinkage_m`; `None`: the wheel is off the ground.
     ///
-    /// The wheel keeps its pending cells while they lie within one cell length of the contact
-    /// line (along and across the heading); cells it pressed before and has now left by more than that are
-    /// committed, and from then on the wheel itself reloads on them. The margin keeps a wheel
-    /// that rests on a cell boundary (its contact point jittering across it by round-off) from
-    /// committing, and then reloading on, the rut it is still digging.
-    pub fn record(&self, user: usize, line: Option<&Footprint>, sinkage_m: f64) {
-        let cell = self.cell_m();
+    /// The user keeps its pending cells while they lie within one cell length of the contact
+    /// line (along and across the heading); cells it pressed before and has now left by more
+    /// than that are committed, and from then on the user itself reloads on them. The margin
+    /// keeps a wheel that rests on a cell boundary (its contact point jittering across it by
+    /// round-off) from committing, and then reloading on, the rut it is still digging.
+    pub fn record(&mut self, user: usize, line: Option<&Footprint>, sinkage_m: f64) {
+        let cell = self.cell_m;
         let (press, hold) = match line {
             Some(f) if sinkage_m.is_finite() && sinkage_m > 0.0 => {
                 let held = Footprint {
@@ -209,20 +225,21 @@ impl TerrainMemory {
             }
             _ => (BTreeSet::new(), BTreeSet::new()),
         };
-        let mut g = self.grid.borrow_mut();
-        let Some(old) = g.pressed.get(user).cloned() else {
+        let Some(old) = self.pressed.get(user).cloned() else {
             return;
         };
         for k in old.difference(&hold) {
-            if let Some(c) = g.cells.get_mut(k)
+            if let Some(c) = self.cells.get_mut(k)
                 && let Some(i) = c.pending.iter().position(|(u, _)| *u == user)
             {
                 let (_, z) = c.pending.remove(i);
-                c.committed.record(z);
+                if z.is_finite() {
+                    c.committed = c.committed.max(z);
+                }
             }
         }
         for k in &press {
-            let c = g.cells.entry(*k).or_default();
+            let c = self.cells.entry(*k).or_default();
             match c.pending.iter_mut().find(|(u, _)| *u == user) {
                 Some((_, z)) => *z = z.max(sinkage_m),
                 None => {
@@ -232,18 +249,17 @@ impl TerrainMemory {
             }
         }
         let kept: BTreeSet<CellKey> = old.intersection(&hold).copied().chain(press).collect();
-        g.pressed[user] = kept;
+        self.pressed[user] = kept;
     }
 
     /// The committed rut depth of the cell holding world point (x, y) [m] (0: virgin), for
     /// inspection and tests.
     pub fn committed_depth_m(&self, x_m: f64, y_m: f64) -> f64 {
-        let g = self.grid.borrow();
         let k = (
-            (x_m / g.cell_m).floor() as i64,
-            (y_m / g.cell_m).floor() as i64,
+            (x_m / self.cell_m).floor() as i64,
+            (y_m / self.cell_m).floor() as i64,
         );
-        g.cells.get(&k).map_or(0.0, |c| c.committed.max_sinkage_m)
+        self.cells.get(&k).map_or(0.0, |c| c.committed)
     }
 }
 
@@ -265,7 +281,7 @@ mod tests {
         // Second algorithm: sample the rectangle on a lattice 1/50 of a cell apart; every cell
         // it hits must be in the cover, and the cover may only add cells the rectangle clips
         // by less than the lattice spacing (checked by a 1/500 lattice on the difference).
-        let m = TerrainMemory::new(0.02);
+        let m = RutMap::new(0.02);
         for angle in [0.0_f64, 0.3, 0.785, 2.0, -1.2] {
             let f = Footprint {
                 origin_m: [0.013, -0.007],
@@ -296,7 +312,7 @@ mod tests {
 
     #[test]
     fn a_footprint_covers_the_cells_of_its_rectangle() {
-        let m = TerrainMemory::new(0.02);
+        let m = RutMap::new(0.02);
         let cells = m.cells(&Footprint {
             origin_m: [0.001, 0.0],
             heading: [1.0, 0.0],
@@ -312,18 +328,18 @@ mod tests {
 
     #[test]
     fn a_wheel_sees_others_at_once_and_itself_only_after_leaving() {
-        let m = TerrainMemory::new(0.02);
+        let mut m = RutMap::new(0.02);
         let (a, b) = (m.register(), m.register());
         m.record(a, Some(&line_at(0.01)), 0.03);
-        assert_eq!(m.read(a, &line_at(0.01)).max_sinkage_m, 0.0);
-        assert_eq!(m.read(b, &line_at(0.01)).max_sinkage_m, 0.03);
+        assert_eq!(m.read(a, &line_at(0.01)), 0.0);
+        assert_eq!(m.read(b, &line_at(0.01)), 0.03);
         assert_eq!(m.committed_depth_m(0.01, 0.0), 0.0);
         // Moving on by less than a cell keeps it pending; beyond, it is committed, also for the
         // wheel itself.
         m.record(a, Some(&line_at(0.03)), 0.02);
-        assert_eq!(m.read(a, &line_at(0.01)).max_sinkage_m, 0.0);
+        assert_eq!(m.read(a, &line_at(0.01)), 0.0);
         m.record(a, Some(&line_at(0.061)), 0.02);
-        assert_eq!(m.read(a, &line_at(0.01)).max_sinkage_m, 0.03);
+        assert_eq!(m.read(a, &line_at(0.01)), 0.03);
         assert_eq!(m.committed_depth_m(0.01, 0.0), 0.03);
         // A shallower later pass does not lower the memory; lifting off commits.
         m.record(b, Some(&line_at(0.01)), 0.01);
@@ -334,15 +350,15 @@ mod tests {
 
     #[test]
     fn a_wheel_jittering_on_a_cell_boundary_keeps_its_rut_pending() {
-        let m = TerrainMemory::new(0.02);
+        let mut m = RutMap::new(0.02);
         let a = m.register();
         for k in 0..10 {
             let x = if k % 2 == 0 { 1e-12 } else { -1e-12 };
             m.record(a, Some(&line_at(x)), 0.02);
-            assert_eq!(m.read(a, &line_at(x)).max_sinkage_m, 0.0);
+            assert_eq!(m.read(a, &line_at(x)), 0.0);
         }
         // Lifting off commits: landing again reloads on the rut (C.4).
         m.record(a, None, 0.0);
-        assert_eq!(m.read(a, &line_at(0.0)).max_sinkage_m, 0.02);
+        assert_eq!(m.read(a, &line_at(0.0)), 0.02);
     }
 }

@@ -1,0 +1,116 @@
+//! The scene of a scenario: the geometry a viewer draws the bodies, wheels, terrain and
+//! obstacles with, written beside the poses of a run (`scene.json`). Everything is in the units
+//! of the scenario file's keys (metres, degrees for orientations as written) and in the frames
+//! the file names: wheel centres and axles in their body's frame, obstacles in the world.
+
+use crate::spec::ScenarioSpec;
+use roverdyn_geometry::spec::{ObstacleShapeSpec, TerrainSpec, WheelShapeSpec};
+use serde::Serialize;
+
+/// Version of the scene format.
+pub const SCENE_FORMAT_VERSION: u32 = 1;
+
+/// What a viewer needs besides the poses.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Scene {
+    /// [`SCENE_FORMAT_VERSION`].
+    pub version: u32,
+    /// The scenario's name, if it has one.
+    pub name: Option<String>,
+    /// The bodies, in file order (their poses are the `<body>.p*`, `.q*` columns of
+    /// `poses.csv`).
+    pub bodies: Vec<SceneBody>,
+    /// The wheels in contact.
+    pub wheels: Vec<SceneWheel>,
+    /// The terrain surface, as the file gives it (a DEM's path is relative to the scenario).
+    pub terrain: Option<TerrainSpec>,
+    /// The fixed obstacles.
+    pub obstacles: Vec<SceneObstacle>,
+}
+
+/// A body.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SceneBody {
+    /// Its name.
+    pub name: String,
+    /// Its mass [kg].
+    pub mass_kg: f64,
+    /// Its centre of mass in its own frame [m].
+    pub com_m: [f64; 3],
+}
+
+/// A wheel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SceneWheel {
+    /// The body carrying it.
+    pub body: String,
+    /// Rim radius [m].
+    pub radius_m: f64,
+    /// Rim width [m].
+    pub width_m: f64,
+    /// Centre in the body frame [m].
+    pub center_m: [f64; 3],
+    /// Axle direction in the body frame.
+    pub axle: [f64; 3],
+    /// The wheel surface; `None`: a sphere of `radius_m`.
+    pub shape: Option<WheelShapeSpec>,
+}
+
+/// A fixed obstacle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SceneObstacle {
+    /// Its label, if named.
+    pub name: Option<String>,
+    /// Its shape.
+    pub shape: ObstacleShapeSpec,
+    /// Position of its frame in the world [m].
+    pub position_m: [f64; 3],
+    /// Roll, pitch, yaw of its frame [deg].
+    pub rpy_deg: [f64; 3],
+}
+
+impl ScenarioSpec {
+    /// The scene of this scenario.
+    pub fn scene(&self) -> Scene {
+        let c = &self.contact;
+        Scene {
+            version: SCENE_FORMAT_VERSION,
+            name: self.name.clone(),
+            bodies: self
+                .bodies
+                .iter()
+                .map(|b| {
+                    let com = b.inertia.com();
+                    SceneBody {
+                        name: b.name.clone(),
+                        mass_kg: b.inertia.mass(),
+                        com_m: [com.x, com.y, com.z],
+                    }
+                })
+                .collect(),
+            wheels: c
+                .wheels
+                .iter()
+                .map(|w| SceneWheel {
+                    body: w.body.clone(),
+                    radius_m: w.radius_m,
+                    width_m: w.width_m,
+                    center_m: w.center_m,
+                    axle: w.axle,
+                    shape: w.shape.clone(),
+                })
+                .collect(),
+            terrain: c.terrain.clone(),
+            obstacles: c
+                .obstacles
+                .iter()
+                .map(|o| SceneObstacle {
+                    name: o.name.clone(),
+                    shape: o.shape.clone(),
+                    position_m: o.position_m,
+                    rpy_deg: o.rpy_deg,
+                })
+                .collect(),
+        }
+    }
+}
