@@ -1,0 +1,133 @@
+//! The simulation state is the whole state: a run snapshotted part-way, restored into a fresh
+//! simulation and continued gives the same samples, bit for bit, as the uninterrupted run; and a
+//! run can move to another thread.
+
+use roverdyn_scenario::{Scenario, parse_spec};
+use roverdyn_sim::{Recorder, RunSettings, SeriesRecorder, Simulation, TimeSeries};
+use std::path::Path;
+
+fn example(name: &str, extra: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name);
+    let text = std::fs::read_to_string(&path).unwrap() + extra;
+    parse_spec(&path, &text).and_then(|s| s.build()).unwrap()
+}
+
+fn settings(s: &Scenario, duration_s: f64) -> RunSettings {
+    let st = &s.settings;
+    RunSettings::new(duration_s, st.dt_s, st.integrator_settings())
+        .sampled_every(st.sample_interval_s)
+}
+
+/// The whole run in one go.
+fn uninterrupted(s: &Scenario, duration_s: f64) -> TimeSeries {
+    let mut sim = Simulation::new(
+        &s.model,
+        s.components().unwrap(),
+        &s.initial_state,
+        &settings(s, duration_s),
+    )
+    .unwrap();
+    let mut series = SeriesRecorder::default();
+    sim.run(&mut [&mut series], &mut |_| {}).unwrap();
+    series.into_series()
+}
+
+/// The run to `t_mid`, snapshotted; a fresh simulation (new components) restores the snapshot
+/// and runs to the end. Returns its samples after the restore.
+fn resumed(s: &Scenario, duration_s: f64, t_mid: f64) -> TimeSeries {
+    let mut first = Simulation::new(
+        &s.model,
+        s.components().unwrap(),
+        &s.initial_state,
+        &settings(s, duration_s),
+    )
+    .unwrap();
+    let mut ignore = SeriesRecorder::default();
+    first.run_until(t_mid, &mut [&mut ignore], &mut |_| {}).unwrap();
+    let snapshot = first.snapshot();
+    drop(first);
+    let mut second = Simulation::new(
+        &s.model,
+        s.components().unwrap(),
+        &s.initial_state,
+        &settings(s, duration_s),
+    )
+    .unwrap();
+    second.restore(&snapshot);
+    let mut series = SeriesRecorder::default();
+    series
+        .begin(&roverdyn_sim::RunInfo {
+            model: &s.model,
+            columns: second.columns(),
+        })
+        .unwrap();
+    second.run(&mut [&mut series], &mut |_| {}).unwrap();
+    series.into_series()
+}
+
+/// Every row of `tail` equals, bit for bit, the row of `whole` at the same time.
+fn assert_tail_identical(whole: &TimeSeries, tail: &TimeSeries) {
+    assert_eq!(whole.columns, tail.columns);
+    assert!(tail.rows.len() > 10, "only {} rows after the restore", tail.rows.len());
+    let offset = whole.rows.len() - tail.rows.len();
+    for (k, row) in tail.rows.iter().enumerate() {
+        let want = &whole.rows[offset + k];
+        for (c, (a, b)) in want.iter().zip(row).enumerate() {
+            assert_eq!(
+                a.to_bits(),
+                b.to_bits(),
+                "{} at t = {}: {a} uninterrupted, {b} resumed",
+                whole.columns[c],
+                row[0]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_rover_on_sand_with_ruts_resumes_bit_identically_from_a_snapshot() {
+    // Wong–Reece wheels with warm starts and a shared rut map, four DC drives with their
+    // currents and controller integrals, the audit ledger: every kind of state there is.
+    let s = example("rover_on_sand.toml", "\n[contact.terrain_memory]\ncell_m = 0.02\n");
+    let whole = uninterrupted(&s, 0.3);
+    let tail = resumed(&s, 0.3, 0.15);
+    assert!(whole.columns.iter().any(|c| c.ends_with("rut_depth_m")));
+    assert_tail_identical(&whole, &tail);
+}
+
+#[test]
+fn an_adaptive_run_resumes_bit_identically_from_a_snapshot() {
+    // Dormand–Prince carries its step proposal and first stage between steps.
+    let s = example("double_pendulum.toml", "");
+    let whole = uninterrupted(&s, 2.0);
+    let tail = resumed(&s, 2.0, 0.77);
+    assert_tail_identical(&whole, &tail);
+}
+
+#[test]
+fn a_run_moves_to_another_thread() {
+    fn assert_send<T: Send>(_: &T) {}
+    let s = example("rover_on_sand.toml", "");
+    let here = uninterrupted(&s, 0.05);
+    let mut sim = Simulation::new(
+        &s.model,
+        s.components().unwrap(),
+        &s.initial_state,
+        &settings(&s, 0.05),
+    )
+    .unwrap();
+    assert_send(&sim);
+    let there = std::thread::scope(|scope| {
+        scope
+            .spawn(move || {
+                let mut series = SeriesRecorder::default();
+                sim.run(&mut [&mut series], &mut |_| {}).unwrap();
+                series.into_series()
+            })
+            .join()
+            .unwrap()
+    });
+    assert_eq!(here, there);
+}
