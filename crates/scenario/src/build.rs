@@ -191,8 +191,10 @@ impl ScenarioSpec {
         })
     }
 
+    /// An error at `path`, saying which template the value came from if it was inherited.
     fn error(&self, path: impl Into<String>, reason: impl Into<String>) -> ScenarioError {
-        ScenarioError::new(&self.file, path, reason)
+        self.inherited
+            .annotate(ScenarioError::new(&self.file, path, reason))
     }
 
     fn body_path(&self, name: &str) -> String {

@@ -63,19 +63,58 @@
 //!   "kinematics"`), `[[contact.obstacles]]`, `[[contact.soils]]`;
 //! - `[drivetrain]` (`roverdyn_bondgraph::component::DrivetrainSpec`): a bond graph whose port
 //!   elements drive joints, `[[drivetrain.connect]] port = "...", joint = "..."`.
+//!
+//! # Templates: one wheel written once, placed six times
+//! A rover repeats its parts: six wheels of one kind, six drives, six axles that differ only in
+//! their position. `[templates.KIND.NAME]` writes such a part once, and an entry of the matching
+//! array says `template = "NAME"` and gives only what is its own:
+//! ```toml
+//! [templates.wheel.rim]                # KIND: body, joint, loop, wheel ([[contact.wheels]]),
+//! radius_m = 0.15                      #   obstacle ([[contact.obstacles]]),
+//! width_m = 0.1                        #   drive ([[drivetrain.drive]]), steer ([[drivetrain.steer]])
+//! model = "wong-reece"
+//! soil = "dry-sand"
+//!
+//! [templates.wheel.wide_rim]
+//! template = "rim"                     # a template may name a template of its kind
+//! width_m = 0.2
+//!
+//! [[contact.wheels]]
+//! template = "rim"
+//! body = "wheel_fl"
+//!
+//! [[contact.wheels]]
+//! template = "wide_rim"
+//! body = "wheel_rl"
+//! soil = "lete-sand"                   # the entry's own key wins
+//! ```
+//! - An entry's key replaces the template's whole value; tables (a schedule, a shape) are not
+//!   merged key by key. The nearer template in a chain wins the same way.
+//! - Expansion happens on the parsed TOML, before the raw structs: the result is exactly the
+//!   long form, and every check, default and unknown-key error is the long form's.
+//! - Errors name the entry that is wrong. A bad inherited value is reported at the entry's field
+//!   (`contact.wheels[2].radius_m: must be > 0, got -0.15 (inherited from template `rim`,
+//!   templates.wheel.rim.radius_m)`); a key or a type the parser rejects is reported where it is
+//!   written, in the template. An unknown template name is an error at
+//!   `contact.wheels[2].template`; templates that name each other in a cycle, unknown kinds and
+//!   templates that no entry uses are errors too. [`ScenarioSpec::inherited`] records which field
+//!   came from which template.
 
 mod build;
 mod error;
 pub mod raw;
 mod spec;
+mod templates;
 mod toml_error;
 mod validate;
 
 pub use build::{ASSEMBLY_TOL, Assembly, Scenario};
 pub use error::ScenarioError;
 pub use spec::{BodyEntry, InitialJointState, JointEntry, ScenarioSpec, SimSettings};
+pub use templates::{Inherited, Origin};
 pub use validate::{FORMAT_VERSION, WORLD};
 
+use serde::Deserialize;
 use std::path::Path;
 
 /// Reads, validates and builds the scenario in `path`.
@@ -92,9 +131,18 @@ pub fn load_spec(path: impl AsRef<Path>) -> Result<ScenarioSpec, ScenarioError> 
 }
 
 /// Validates scenario text; `file` is only used in error messages.
+///
+/// Templates are expanded on the parsed document before it is deserialised, so the raw structs
+/// and everything after them see the long form; errors about inherited values are annotated
+/// with the template they came from.
 pub fn parse_spec(file: impl AsRef<Path>, text: &str) -> Result<ScenarioSpec, ScenarioError> {
     let file = file.as_ref();
-    let raw: raw::RawScenario =
-        toml::from_str(text).map_err(|e| toml_error::map_toml_error(file, text, &e))?;
-    validate::validate(file, raw)
+    let toml_err = |e: &toml::de::Error| toml_error::map_toml_error(file, text, e);
+    let mut doc = toml::de::DeTable::parse(text).map_err(|e| toml_err(&e))?;
+    let inherited = templates::expand(file, text, doc.get_mut())?;
+    let raw = raw::RawScenario::deserialize(toml::de::Deserializer::from(doc))
+        .map_err(|e| inherited.annotate(toml_err(&e)))?;
+    let mut spec = validate::validate(file, raw).map_err(|e| inherited.annotate(e))?;
+    spec.inherited = inherited;
+    Ok(spec)
 }

@@ -68,6 +68,7 @@ pub(crate) fn validate(file: &Path, raw: RawScenario) -> Result<ScenarioSpec> {
         settings,
         drivetrain: raw.drivetrain,
         contact: raw.contact,
+        inherited: crate::Inherited::default(),
     })
 }
 
