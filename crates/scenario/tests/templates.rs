@@ -283,3 +283,113 @@ fn tables_without_a_template_kind_keep_rejecting_the_key() {
     let e = error_of(&text);
     assert_error(&e, "simulation.template", &["unknown key `template`"]);
 }
+
+/// The kinds no example uses yet (loops, obstacles, steering actuators) expand into their own
+/// arrays exactly as the rover's do: parsed only, so the extra entries need not make a runnable
+/// vehicle.
+#[test]
+fn loops_obstacles_and_steering_take_templates_too() {
+    let long_extra = r#"
+[[loops]]
+name = "tie_front"
+type = "ball"
+body_a = "wheel_fl"
+body_b = "wheel_fr"
+xyz_a_m = [0, -0.1, 0]
+
+[[loops]]
+name = "tie_rear"
+type = "ball"
+body_a = "wheel_rl"
+body_b = "wheel_rr"
+xyz_a_m = [0, 0.1, 0]
+
+[[contact.obstacles]]
+shape = { kind = "sphere", radius_m = 0.1 }
+position_m = [1.0, 0.0, 0.0]
+friction_coefficient = 0.6
+
+[[contact.obstacles]]
+shape = { kind = "sphere", radius_m = 0.1 }
+position_m = [2.0, 0.5, 0.0]
+friction_coefficient = 0.6
+
+[[drivetrain.steer]]
+name = "steer_a"
+joint = "axle_fl"
+motor = "maxon-re40-148867"
+gearbox = "wheel-gearhead-156"
+angle_deg = 10.0
+kp_v_per_rad = 200.0
+ki_v_per_rad_s = 0.0
+kd_v_s_per_rad = 5.0
+derivative_filter_s = 0.005
+
+[[drivetrain.steer]]
+name = "steer_b"
+joint = "axle_fr"
+motor = "maxon-re40-148867"
+gearbox = "wheel-gearhead-156"
+angle_deg = -10.0
+kp_v_per_rad = 200.0
+ki_v_per_rad_s = 0.0
+kd_v_s_per_rad = 5.0
+derivative_filter_s = 0.005
+"#;
+    let templated_extra = r#"
+[templates.loop.tie]
+type = "ball"
+xyz_a_m = [0, -0.1, 0]
+
+[templates.obstacle.rock]
+shape = { kind = "sphere", radius_m = 0.1 }
+friction_coefficient = 0.6
+
+[templates.steer.corner]
+motor = "maxon-re40-148867"
+gearbox = "wheel-gearhead-156"
+angle_deg = 10.0
+kp_v_per_rad = 200.0
+ki_v_per_rad_s = 0.0
+kd_v_s_per_rad = 5.0
+derivative_filter_s = 0.005
+
+[[loops]]
+template = "tie"
+name = "tie_front"
+body_a = "wheel_fl"
+body_b = "wheel_fr"
+
+[[loops]]
+template = "tie"
+name = "tie_rear"
+body_a = "wheel_rl"
+body_b = "wheel_rr"
+xyz_a_m = [0, 0.1, 0]
+
+[[contact.obstacles]]
+template = "rock"
+position_m = [1.0, 0.0, 0.0]
+
+[[contact.obstacles]]
+template = "rock"
+position_m = [2.0, 0.5, 0.0]
+
+[[drivetrain.steer]]
+template = "corner"
+name = "steer_a"
+joint = "axle_fl"
+
+[[drivetrain.steer]]
+template = "corner"
+name = "steer_b"
+joint = "axle_fr"
+angle_deg = -10.0
+"#;
+    let long = read("tests/data/rover_on_sand_long_form.toml") + long_extra;
+    let templated = rover() + templated_extra;
+    let a = parse_spec(FILE, &templated).unwrap_or_else(|e| panic!("{e}"));
+    let b = parse_spec(FILE, &long).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((a.loops.len(), a.contact.obstacles.len()), (2, 2));
+    assert_eq!(without_origins(a), without_origins(b));
+}
