@@ -6,11 +6,11 @@ use roverdyn_scenario::{Scenario, parse_spec};
 use roverdyn_sim::{Recorder, RunSettings, SeriesRecorder, Simulation, TimeSeries};
 use std::path::Path;
 
-fn example(name: &str, extra: &str) -> Scenario {
+fn example(name: &str, edit: impl Fn(String) -> String) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../examples")
         .join(name);
-    let text = std::fs::read_to_string(&path).unwrap() + extra;
+    let text = edit(std::fs::read_to_string(&path).unwrap());
     parse_spec(&path, &text).and_then(|s| s.build()).unwrap()
 }
 
@@ -45,7 +45,9 @@ fn resumed(s: &Scenario, duration_s: f64, t_mid: f64) -> TimeSeries {
     )
     .unwrap();
     let mut ignore = SeriesRecorder::default();
-    first.run_until(t_mid, &mut [&mut ignore], &mut |_| {}).unwrap();
+    first
+        .run_until(t_mid, &mut [&mut ignore], &mut |_| {})
+        .unwrap();
     let snapshot = first.snapshot();
     drop(first);
     let mut second = Simulation::new(
@@ -70,7 +72,11 @@ fn resumed(s: &Scenario, duration_s: f64, t_mid: f64) -> TimeSeries {
 /// Every row of `tail` equals, bit for bit, the row of `whole` at the same time.
 fn assert_tail_identical(whole: &TimeSeries, tail: &TimeSeries) {
     assert_eq!(whole.columns, tail.columns);
-    assert!(tail.rows.len() > 10, "only {} rows after the restore", tail.rows.len());
+    assert!(
+        tail.rows.len() > 10,
+        "only {} rows after the restore",
+        tail.rows.len()
+    );
     let offset = whole.rows.len() - tail.rows.len();
     for (k, row) in tail.rows.iter().enumerate() {
         let want = &whole.rows[offset + k];
@@ -89,18 +95,32 @@ fn assert_tail_identical(whole: &TimeSeries, tail: &TimeSeries) {
 #[test]
 fn a_rover_on_sand_with_ruts_resumes_bit_identically_from_a_snapshot() {
     // Wong–Reece wheels with warm starts and a shared rut map, four DC drives with their
-    // currents and controller integrals, the audit ledger: every kind of state there is.
-    let s = example("rover_on_sand.toml", "\n[contact.terrain_memory]\ncell_m = 0.02\n");
-    let whole = uninterrupted(&s, 0.3);
-    let tail = resumed(&s, 0.3, 0.15);
-    assert!(whole.columns.iter().any(|c| c.ends_with("rut_depth_m")));
+    // currents and controller integrals, the audit ledger: every kind of state there is. The
+    // drives spin up ten times as fast as in the example, so that the rear wheels (0.6 m
+    // behind) reach the front wheels' ruts (at t ≈ 2.2 s) in the resumed part of the run.
+    let s = example("rover_on_sand.toml", |t| {
+        t.replace(
+            "rad_per_s = [0.0, 0.0, 2.0]",
+            "rad_per_s = [0.0, 0.0, 20.0]",
+        ) + "\n[contact.terrain_memory]\ncell_m = 0.02\n"
+    });
+    let whole = uninterrupted(&s, 2.3);
+    let tail = resumed(&s, 2.3, 1.5);
+    let rut = whole
+        .column("wheel_rl_contact.terrain.rut_depth_m")
+        .unwrap();
+    let after = whole.rows.len() - tail.rows.len();
+    assert!(
+        rut[..after].iter().all(|&z| z == 0.0) && rut[after..].iter().any(|&z| z > 0.0),
+        "the rear wheel must meet the front rut only after the restore"
+    );
     assert_tail_identical(&whole, &tail);
 }
 
 #[test]
 fn an_adaptive_run_resumes_bit_identically_from_a_snapshot() {
     // Dormand–Prince carries its step proposal and first stage between steps.
-    let s = example("double_pendulum.toml", "");
+    let s = example("double_pendulum.toml", |t| t);
     let whole = uninterrupted(&s, 2.0);
     let tail = resumed(&s, 2.0, 0.77);
     assert_tail_identical(&whole, &tail);
@@ -109,7 +129,7 @@ fn an_adaptive_run_resumes_bit_identically_from_a_snapshot() {
 #[test]
 fn a_run_moves_to_another_thread() {
     fn assert_send<T: Send>(_: &T) {}
-    let s = example("rover_on_sand.toml", "");
+    let s = example("rover_on_sand.toml", |t| t);
     let here = uninterrupted(&s, 0.05);
     let mut sim = Simulation::new(
         &s.model,
