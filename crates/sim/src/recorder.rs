@@ -116,25 +116,19 @@ impl CsvFile {
         let Some(w) = self.writer.as_mut() else {
             return Err(self.error(io::Error::other("the file was not created")));
         };
+        let path = &self.path;
+        let fail = |e: csv::Error| OutputError {
+            path: path.clone(),
+            source: io::Error::other(e),
+        };
         for v in values {
             self.field.clear();
             // `Display` for f64 is the shortest representation that round-trips.
             use std::fmt::Write as _;
             let _ = write!(self.field, "{v}");
-            if let Err(e) = w.write_field(&self.field) {
-                let e = io::Error::other(e);
-                return Err(OutputError {
-                    path: self.path.clone(),
-                    source: e,
-                });
-            }
+            w.write_field(&self.field).map_err(fail)?;
         }
-        w.write_record(None::<&[u8]>)
-            .map_err(|e| io::Error::other(e))
-            .map_err(|e| OutputError {
-                path: self.path.clone(),
-                source: e,
-            })
+        w.write_record(None::<&[u8]>).map_err(fail)
     }
 
     /// Flushes, syncs and renames the file into place.

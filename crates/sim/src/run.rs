@@ -709,7 +709,8 @@ impl<'m> Simulation<'m> {
         );
         let residual = p.last_residual;
         // A NaN residual is a runaway too, hence not `residual > limit`.
-        if !(residual.abs() <= self.settings.max_energy_growth * scale) {
+        let within = residual.abs() <= self.settings.max_energy_growth * scale;
+        if !within {
             p.status = Some(RunStatus::Diverged {
                 t_s: self.state.t,
                 reason: format!(
