@@ -395,7 +395,7 @@ fn wheel_test_runs_the_compliant_models_on_the_dynamic_rig() {
     assert!(o.status.success(), "{}", stderr(&o));
     let p: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     // Coulomb friction fully developed at slip 0.2: DP = μ W = 60 N (the rig's transient is
-    // below 1e-5 W after 3 s; crates/sim/tests/testbed.rs checks this in detail).
+    // below 1e-5 W after 3 s; crates/testbed/tests/testbed.rs checks this in detail).
     let dp = p["drawbar_pull_n"].as_f64().unwrap();
     assert!((dp - 60.0).abs() < 1e-3, "rigid drawbar pull {dp}");
     let mut hybrid = args.clone();
@@ -405,7 +405,7 @@ fn wheel_test_runs_the_compliant_models_on_the_dynamic_rig() {
     let p: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     // The seed's capacity c A + W tan φ on dry sand (c = 1.04 kPa, φ = 28°, Wong 2008 Table
     // 2.3): above W tan φ = 53.2 N, and below it plus c times the largest area the model
-    // allows, b r π/2 (θ1 ≤ 90°), i.e. 24.5 N more. crates/sim/tests/testbed.rs checks the value.
+    // allows, b r π/2 (θ1 ≤ 90°), i.e. 24.5 N more. crates/testbed/tests/testbed.rs checks the value.
     let dp = p["drawbar_pull_n"].as_f64().unwrap();
     let friction = 100.0 * 28f64.to_radians().tan();
     let cohesion_max = 1040.0 * 0.1 * 0.15 * std::f64::consts::FRAC_PI_2;
@@ -676,7 +676,7 @@ fn wheel_test_dynamic_rig_takes_grousers_slip_sinkage_and_bulldozing() {
     for key in ["sinkage_m", "drawbar_pull_n", "torque_nm"] {
         let (a, b) = (field(&steady[0], key), field(&dynamic[0], key));
         // As in the test without the effects above: after 3 s the rig's transient is far
-        // below 1e-4 (crates/sim/tests/testbed.rs measures 3e-6 at 2 s for this wheel law).
+        // below 1e-4 (crates/testbed/tests/testbed.rs measures 3e-6 at 2 s for this wheel law).
         assert!(
             (a - b).abs() <= 1e-4 * a.abs().max(1.0),
             "{key}: steady {a}, dynamic {b}"
@@ -770,7 +770,7 @@ fn wheel_test_bad_effect_flags_name_the_flag_and_exit_2() {
 
 #[test]
 fn wheel_test_warns_when_the_dynamic_rig_does_not_settle() {
-    // Slip-sinkage at high slip puts this rig in a limit cycle (crates/sim/tests/testbed.rs);
+    // Slip-sinkage at high slip puts this rig in a limit cycle (crates/testbed/tests/testbed.rs);
     // the run still reports its averages, and says they are not a steady state.
     let mut args = WHEEL.to_vec();
     args.extend([

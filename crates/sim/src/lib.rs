@@ -10,7 +10,6 @@ pub mod columns;
 pub mod output;
 mod run;
 mod system;
-pub mod testbed;
 
 pub use output::{OutputError, TimeSeries, write_csv, write_json};
 pub use roverdyn_system::{

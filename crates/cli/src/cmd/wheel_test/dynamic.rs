@@ -7,9 +7,9 @@ use super::{
 };
 use crate::cmd::Failure;
 use anyhow::anyhow;
-use roverdyn_sim::testbed::{DynamicTestbed, RigModel, dynamic_wheel_test};
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 use roverdyn_terramechanics::testbed;
+use roverdyn_testbed::{DynamicTestbed, RigModel, dynamic_wheel_test};
 use std::process::ExitCode;
 
 /// The wheel model on the dynamic rig, from `--model` and its flags.

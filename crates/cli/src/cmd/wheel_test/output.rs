@@ -3,9 +3,9 @@
 use super::Args;
 use anyhow::{Context, anyhow};
 use roverdyn_plot::{LineChart, write_atomic};
-use roverdyn_sim::testbed::WongReeceOptions;
 use roverdyn_terramechanics::Soil;
 use roverdyn_terramechanics::testbed::TestPoint;
+use roverdyn_testbed::WongReeceOptions;
 use std::path::Path;
 
 /// One plot of the sweep: file stem, title, y-axis label, and the plotted column.

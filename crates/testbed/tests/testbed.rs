@@ -7,15 +7,15 @@
 //! drawbar pull and torque off the servos that impose the slip. The compliant models (the
 //! seed's hybrid model and Coulomb friction) are checked against their closed-form steady state.
 
-use roverdyn_sim::testbed::{
-    DynamicTestPoint, DynamicTestbed, RigModel, WongReeceOptions, dynamic_wheel_test,
-};
 use roverdyn_terramechanics::grousers::Grousers;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 use roverdyn_terramechanics::slip_sinkage::SlipSinkage;
 use roverdyn_terramechanics::testbed::sweep_at_slip_angle;
 use roverdyn_terramechanics::wong_reece::{DEFAULT_QUADRATURE_POINTS, WongReece, WongReeceWheel};
 use roverdyn_terramechanics::{PressureSinkage, Soil, SoilDatabase};
+use roverdyn_testbed::{
+    DynamicTestPoint, DynamicTestbed, RigModel, WongReeceOptions, dynamic_wheel_test,
+};
 
 /// Runs the Wong-Reece rig on `soil` with `options` at `slips` and compares each steady state
 /// with the solver at the slip the rig measured, after `duration_s` per slip.

@@ -1,6 +1,6 @@
 //! The dynamic single-wheel testbed (issue 5 item 5; seed §5's future work): a wheel on a
 //! carriage driven at imposed slip under an imposed vertical load, as on the DLR single-wheel
-//! test rig, simulated with the full contact pipeline of this crate.
+//! test rig, simulated with the full contact pipeline and the simulation loop of `roverdyn-sim`.
 //!
 //! Mechanism: a carriage on a horizontal prismatic joint (x), a cross slide on it (y), a
 //! vertical slider (z, free: it carries the load) and the wheel on a revolute joint about its
@@ -25,7 +25,6 @@
 
 mod servo;
 
-use crate::{Component, RunSettings, RunStatus, TimeSeries, simulate_assembly};
 use nalgebra::{Matrix3, Vector3};
 use roverdyn_contact::ContactError;
 use roverdyn_contact::InteractionModel;
@@ -35,6 +34,7 @@ use roverdyn_geometry::terrain::Plane;
 use roverdyn_geometry::wheel::Sphere;
 use roverdyn_integrators::{IntegratorKind, IntegratorSettings};
 use roverdyn_multibody::{JointKind, JointSpec, Model, ModelBuilder, State};
+use roverdyn_sim::{Component, RunSettings, RunStatus, TimeSeries, simulate_assembly};
 use roverdyn_spatial::{Pose, SpatialInertia};
 use roverdyn_terramechanics::grousers::Grousers;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
