@@ -8,9 +8,11 @@
 //!   wheel), the same rule the models' dissipation formula assumes;
 //! - the stored energy is `½ kn z₊² + ½ ks |y|²`, also while separated (the springs are released
 //!   in `after_step`, which books what they held as dissipated);
-//! - after an accepted step the extensions are clamped to the capacity of that instant, as
-//!   [`tangential_spring::commit`](roverdyn_terramechanics::models::tangential_spring::commit) does, and the released energy is returned.
+//! - after an accepted step the extensions are clamped to the capacity of that instant
+//!   ([`tangential_spring::slide_anchor`](roverdyn_terramechanics::models::tangential_spring::slide_anchor)),
+//!   and the released energy is returned.
 
+use crate::wheel_model::WheelModelKind;
 use roverdyn_terramechanics::models::hybrid::HybridModel;
 use roverdyn_terramechanics::models::rigid::RigidModel;
 use roverdyn_terramechanics::models::tangential_spring::{self as spring, Coupling, KelvinVoigt};
@@ -106,13 +108,18 @@ impl InteractionModel {
         self.springs.is_some()
     }
 
+    /// Which registry model this is.
+    pub fn kind(&self) -> WheelModelKind {
+        match self.model {
+            WheelModel::Rigid(_) => WheelModelKind::Rigid,
+            WheelModel::Hybrid(_) => WheelModelKind::Hybrid,
+            WheelModel::WongReece(_) => WheelModelKind::WongReece,
+        }
+    }
+
     /// The scenario name of the model.
     pub fn kind_name(&self) -> &'static str {
-        match self.model {
-            WheelModel::Rigid(_) => "rigid",
-            WheelModel::Hybrid(_) => "hybrid",
-            WheelModel::WongReece(_) => "wong-reece",
-        }
+        self.kind().name()
     }
 
     fn capacity_n(&self, s: &Springs, normal_force_n: f64, input: &ContactInput) -> f64 {
@@ -203,8 +210,8 @@ impl InteractionModel {
                 input.penetration_rate_m_per_s,
             );
             let cap = self.capacity_n(&s, fz, input);
-            // dt = 0: only the anchor slide of `commit`, the extension itself is integrated.
-            spring::commit(s.tangential, y, [0.0; 2], cap, s.coupling, 0.0);
+            // The extension itself is integrated as a state; only the anchor slides here.
+            spring::slide_anchor(s.tangential, y, cap, s.coupling);
         }
         before - Self::stored(&s, 0.0, *y)
     }

@@ -14,6 +14,8 @@
 //!   wrenches add at the wheel port).
 //! - [`terrain_memory`]: the section's shared multi-pass map (ruts that later passes reload on).
 //! - [`tracked_coords`]: the contact coordinates as states (kinematics tracking).
+//! - [`wheel_model`]: the one registry of wheel–soil models ([`WheelModelSpec`] and its
+//!   `build`), filled by the scenario section, the CLI's `wheel-test` and the dynamic testbed.
 //! - [`spec`]: the scenario section `[contact]` (raw serde types, validation, building).
 
 pub mod contact_frame;
@@ -23,6 +25,7 @@ pub mod spec;
 pub mod terrain_memory;
 pub mod tracked_coords;
 pub mod wheel_contact;
+pub mod wheel_model;
 
 pub use error::ContactError;
 pub use interaction::InteractionModel;
@@ -31,3 +34,4 @@ pub use roverdyn_geometry::contact::TrackingMethod;
 pub use spec::{ContactSection, build_components, build_components_at, build_wheel_contacts};
 pub use terrain_memory::TerrainMemory;
 pub use wheel_contact::{PairReading, WheelContact};
+pub use wheel_model::{WheelModelKind, WheelModelSpec, WheelParams};

@@ -60,6 +60,9 @@ use crate::error::ContactError;
 use crate::interaction::InteractionModel;
 use crate::terrain_memory::TerrainMemory;
 use crate::wheel_contact::WheelContact;
+use crate::wheel_model::{
+    HybridSpec, RigidSpec, WheelModelKind, WheelModelSpec, WheelParams, WongReeceSpec,
+};
 use nalgebra::{DVector, Rotation3, Unit, Vector3};
 use roverdyn_geometry::contact::TrackingMethod;
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
@@ -68,12 +71,8 @@ use roverdyn_geometry::wheel::Sphere;
 use roverdyn_multibody::{BodyId, Model};
 use roverdyn_spatial::Pose;
 use roverdyn_system::Component;
-use roverdyn_terramechanics::grousers::Grousers;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
-use roverdyn_terramechanics::models::wong_reece_model::WongReeceModel;
-use roverdyn_terramechanics::slip_sinkage::SlipSinkage;
-use roverdyn_terramechanics::wong_reece::DEFAULT_QUADRATURE_POINTS;
-use roverdyn_terramechanics::{Soil, SoilDatabase, SoilSpec, WongReece, WongReeceWheel};
+use roverdyn_terramechanics::{Soil, SoilDatabase, SoilSpec};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -223,9 +222,6 @@ pub struct ObstacleContactSpec {
     pub friction_coefficient: f64,
 }
 
-/// The three model names.
-const MODELS: [&str; 3] = ["rigid", "hybrid", "wong-reece"];
-
 /// The tracking method names, with the method each selects.
 const TRACKING: [(&str, TrackingMethod); 2] = [
     ("projection", TrackingMethod::Projection),
@@ -244,7 +240,7 @@ fn geometry_error(e: roverdyn_geometry::GeometryError) -> ContactError {
     }
 }
 
-fn positive(path: &str, v: f64) -> Result<f64, ContactError> {
+pub(crate) fn positive(path: &str, v: f64) -> Result<f64, ContactError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
@@ -252,7 +248,7 @@ fn positive(path: &str, v: f64) -> Result<f64, ContactError> {
     }
 }
 
-fn non_negative(path: &str, v: f64) -> Result<f64, ContactError> {
+pub(crate) fn non_negative(path: &str, v: f64) -> Result<f64, ContactError> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
@@ -263,12 +259,12 @@ fn non_negative(path: &str, v: f64) -> Result<f64, ContactError> {
     }
 }
 
-fn required(path: &str, v: Option<f64>, why: &str) -> Result<f64, ContactError> {
+pub(crate) fn required(path: &str, v: Option<f64>, why: &str) -> Result<f64, ContactError> {
     v.ok_or_else(|| ContactError::invalid(path, format!("required {why}")))
 }
 
 /// Two keys that are given together or not at all, as `(key, value)` under `path`.
-fn both_or_neither(
+pub(crate) fn both_or_neither(
     path: &str,
     a: (&str, Option<f64>),
     b: (&str, Option<f64>),
@@ -285,7 +281,7 @@ fn both_or_neither(
 }
 
 /// The soils a section can name: the built-in database plus `[[contact.soils]]`.
-struct Soils {
+pub(crate) struct Soils {
     db: SoilDatabase,
     user: BTreeMap<String, Soil>,
 }
@@ -344,9 +340,7 @@ struct WheelPlan {
     body: String,
     x_bs: Pose,
     surface: WheelSurface,
-    radius_m: f64,
-    width_m: f64,
-    rest_speed_m_per_s: f64,
+    params: WheelParams,
     tracking: TrackingMethod,
     terrain: Option<InteractionModel>,
     obstacles: Vec<InteractionModel>,
@@ -384,7 +378,12 @@ fn body_names(model: &Model) -> Vec<String> {
 }
 
 impl WheelSpec {
-    fn springs(&self, path: &str, why: &str) -> Result<(KelvinVoigt, KelvinVoigt), ContactError> {
+    /// The normal and tangential Kelvin–Voigt springs, required `why`.
+    pub(crate) fn springs(
+        &self,
+        path: &str,
+        why: &str,
+    ) -> Result<(KelvinVoigt, KelvinVoigt), ContactError> {
         let kn = required(
             &format!("{path}.normal_stiffness_n_per_m"),
             self.normal_stiffness_n_per_m,
@@ -410,27 +409,33 @@ impl WheelSpec {
         ))
     }
 
-    fn normal_damping(&self, path: &str) -> Result<f64, ContactError> {
+    /// `normal_damping_n_s_per_m`, default 0.
+    pub(crate) fn normal_damping(&self, path: &str) -> Result<f64, ContactError> {
         non_negative(
             &format!("{path}.normal_damping_n_s_per_m"),
             self.normal_damping_n_s_per_m.unwrap_or(0.0),
         )
     }
 
-    fn soil(&self, path: &str, soils: &Soils) -> Result<Soil, ContactError> {
+    /// The soil, required by the model `model`.
+    pub(crate) fn soil_for(
+        &self,
+        path: &str,
+        model: &str,
+        soils: &Soils,
+    ) -> Result<Soil, ContactError> {
         let r = self.soil.as_ref().ok_or_else(|| {
             ContactError::invalid(
                 format!("{path}.soil"),
-                format!("required by the {} model", self.model),
+                format!("required by the {model} model"),
             )
         })?;
         soils.resolve(&format!("{path}.soil"), r)
     }
 
-    /// Rejects keys the chosen model does not read, so that a typo'd model is not silently
-    /// run with parameters meant for another one.
-    fn check_unused(&self, path: &str) -> Result<(), ContactError> {
-        let wr_only = [
+    /// The model-specific keys given, in the order an unused one is reported.
+    fn model_keys_given(&self) -> [(&'static str, bool); 11] {
+        [
             ("exit_angle_deg", self.exit_angle_deg.is_some()),
             ("c1", self.c1.is_some()),
             ("c2", self.c2.is_some()),
@@ -443,157 +448,43 @@ impl WheelSpec {
             ("slip_sinkage_n1", self.slip_sinkage_n1.is_some()),
             ("slip_sinkage_n2", self.slip_sinkage_n2.is_some()),
             ("front_bulldozing", self.front_bulldozing.is_some()),
-        ];
-        let unused: Vec<&str> = match self.model.as_str() {
-            "rigid" => wr_only
-                .iter()
-                .filter(|(_, set)| *set)
-                .map(|(k, _)| *k)
-                .chain(self.soil.is_some().then_some("soil"))
-                .collect(),
-            "hybrid" => wr_only
-                .iter()
-                .filter(|(_, set)| *set)
-                .map(|(k, _)| *k)
-                .chain(
-                    self.friction_coefficient
-                        .is_some()
-                        .then_some("friction_coefficient"),
-                )
-                .collect(),
-            _ => self
-                .friction_coefficient
-                .is_some()
-                .then_some("friction_coefficient")
-                .into_iter()
-                .collect(),
-        };
-        match unused.first() {
-            Some(k) => Err(ContactError::invalid(
+            ("soil", self.soil.is_some()),
+            ("friction_coefficient", self.friction_coefficient.is_some()),
+        ]
+    }
+
+    /// Rejects keys the chosen model does not read, so that a typo'd model is not silently
+    /// run with parameters meant for another one.
+    fn check_unused(&self, path: &str, kind: WheelModelKind) -> Result<(), ContactError> {
+        let unused = self
+            .model_keys_given()
+            .into_iter()
+            .find(|(k, given)| *given && !kind.keys().contains(k));
+        match unused {
+            Some((k, _)) => Err(ContactError::invalid(
                 format!("{path}.{k}"),
-                format!("not used by the {} model", self.model),
+                format!("not used by the {} model", kind.name()),
             )),
             None => Ok(()),
         }
     }
 
-    fn terrain_model(
+    /// The terrain model of this wheel, with its options.
+    fn model_spec(
         &self,
         path: &str,
+        kind: WheelModelKind,
         soils: &Soils,
-        gravity_m_per_s2: f64,
-    ) -> Result<InteractionModel, ContactError> {
-        let terra = |source| ContactError::Terra {
-            context: path.to_string(),
-            source,
-        };
-        match self.model.as_str() {
-            "rigid" => {
-                let (n, t) = self.springs(path, "by the rigid model")?;
-                let mu = required(
-                    &format!("{path}.friction_coefficient"),
-                    self.friction_coefficient,
-                    "by the rigid model",
-                )?;
-                let mu = non_negative(&format!("{path}.friction_coefficient"), mu)?;
-                InteractionModel::rigid(n, t, mu).map_err(terra)
+    ) -> Result<WheelModelSpec, ContactError> {
+        Ok(match kind {
+            WheelModelKind::Rigid => WheelModelSpec::Rigid(RigidSpec::from_raw(self, path)?),
+            WheelModelKind::Hybrid => {
+                WheelModelSpec::Hybrid(HybridSpec::from_raw(self, path, soils)?)
             }
-            "hybrid" => {
-                let (n, t) = self.springs(path, "by the hybrid model")?;
-                let soil = self.soil(path, soils)?;
-                InteractionModel::hybrid(n, t, soil).map_err(terra)
+            WheelModelKind::WongReece => {
+                WheelModelSpec::WongReece(WongReeceSpec::from_raw(self, path, soils)?)
             }
-            _ => {
-                let soil = self.soil(path, soils)?;
-                let coefficient = |key: &str, given: Option<f64>, soil_value: Option<f64>| {
-                    given.or(soil_value).ok_or_else(|| {
-                        ContactError::invalid(
-                            format!("{path}.{key}"),
-                            format!("required: soil `{}` has no published {key}", soil.name),
-                        )
-                    })
-                };
-                let c1 = coefficient("c1", self.c1, soil.c1)?;
-                let c2 = coefficient("c2", self.c2, soil.c2)?;
-                let exit = self.exit_angle_deg.unwrap_or(0.0);
-                if !(exit.is_finite() && (0.0..90.0).contains(&exit)) {
-                    return Err(ContactError::invalid(
-                        format!("{path}.exit_angle_deg"),
-                        format!("must lie in [0, 90), got {exit}"),
-                    ));
-                }
-                let front_bulldozing = self.front_bulldozing.unwrap_or(false);
-                if front_bulldozing && soil.density_kg_per_m3.is_none() {
-                    return Err(ContactError::invalid(
-                        format!("{path}.soil"),
-                        format!(
-                            "`{}` has no density_kg_per_m3, which front_bulldozing needs (the \
-                             bulldozed soil's weight); give one in a user soil \
-                             ([[contact.soils]] or an inline soil table)",
-                            soil.name
-                        ),
-                    ));
-                }
-                let wheel = WongReeceWheel {
-                    radius_m: self.radius_m,
-                    width_m: self.width_m,
-                    exit_angle_rad: exit.to_radians(),
-                    c1,
-                    c2,
-                    grousers: self.grousers(path)?,
-                    slip_sinkage: self.slip_sinkage(path)?,
-                    front_bulldozing,
-                    gravity_m_per_s2,
-                };
-                let points = self.quadrature_points.unwrap_or(DEFAULT_QUADRATURE_POINTS);
-                let wr = WongReece::new(wheel, points).map_err(terra)?;
-                let rest = self.rest_speed(path)?;
-                let m = WongReeceModel::new(wr, soil, self.normal_damping(path)?, rest)
-                    .map_err(terra)?;
-                Ok(InteractionModel::wong_reece(m))
-            }
-        }
-    }
-
-    /// `grouser_height_m` (≥ 0) with `grouser_shear_fraction` (in [0, 1]), or no grousers.
-    fn grousers(&self, path: &str) -> Result<Option<Grousers>, ContactError> {
-        let Some((h, lambda)) = both_or_neither(
-            path,
-            ("grouser_height_m", self.grouser_height_m),
-            ("grouser_shear_fraction", self.grouser_shear_fraction),
-        )?
-        else {
-            return Ok(None);
-        };
-        let height_m = non_negative(&format!("{path}.grouser_height_m"), h)?;
-        if !(lambda.is_finite() && (0.0..=1.0).contains(&lambda)) {
-            return Err(ContactError::invalid(
-                format!("{path}.grouser_shear_fraction"),
-                format!("must lie in [0, 1], got {lambda}"),
-            ));
-        }
-        Ok(Some(Grousers {
-            height_m,
-            shear_height_fraction: lambda,
-        }))
-    }
-
-    /// `slip_sinkage_n1` with `slip_sinkage_n2` (both ≥ 0), or no slip-sinkage. n1 is fitted on
-    /// driving tests (Ding et al. 2011) and the skid branch apart from it (Ding et al. 2015), so
-    /// neither stands in for the other.
-    fn slip_sinkage(&self, path: &str) -> Result<Option<SlipSinkage>, ContactError> {
-        let Some((n1, n2)) = both_or_neither(
-            path,
-            ("slip_sinkage_n1", self.slip_sinkage_n1),
-            ("slip_sinkage_n2", self.slip_sinkage_n2),
-        )?
-        else {
-            return Ok(None);
-        };
-        Ok(Some(SlipSinkage {
-            n1: non_negative(&format!("{path}.slip_sinkage_n1"), n1)?,
-            n2: non_negative(&format!("{path}.slip_sinkage_n2"), n2)?,
-        }))
+        })
     }
 
     fn tracking(&self, path: &str) -> Result<TrackingMethod, ContactError> {
@@ -642,17 +533,8 @@ impl WheelSpec {
         }
         let radius_m = positive(&format!("{path}.radius_m"), self.radius_m)?;
         let width_m = positive(&format!("{path}.width_m"), self.width_m)?;
-        if !MODELS.contains(&self.model.as_str()) {
-            return Err(ContactError::invalid(
-                format!("{path}.model"),
-                format!(
-                    "unknown model `{}`; known models: {}",
-                    self.model,
-                    MODELS.join(", ")
-                ),
-            ));
-        }
-        self.check_unused(path)?;
+        let kind = WheelModelKind::from_name(&format!("{path}.model"), &self.model)?;
+        self.check_unused(path, kind)?;
         let tracking = self.tracking(path)?;
         let x_bs = axle_pose(path, self.axle, self.center_m)?;
         let surface = match &self.shape {
@@ -674,8 +556,14 @@ impl WheelSpec {
             }
         };
         let g = model.gravity().norm();
+        let params = WheelParams {
+            radius_m,
+            width_m,
+            rest_speed_m_per_s: self.rest_speed(path)?,
+            gravity_m_per_s2: if g > 0.0 { g } else { 9.81 },
+        };
         let terrain = match &section.terrain {
-            Some(_) => Some(self.terrain_model(path, soils, if g > 0.0 { g } else { 9.81 })?),
+            Some(_) => Some(self.model_spec(path, kind, soils)?.build(path, &params)?),
             None => None,
         };
         let obstacles = section
@@ -683,15 +571,17 @@ impl WheelSpec {
             .iter()
             .enumerate()
             .map(|(k, o)| {
-                let (n, t) = self.springs(path, "for contact with obstacles")?;
-                let mu = non_negative(
+                let (normal, tangential) = self.springs(path, "for contact with obstacles")?;
+                let friction_coefficient = non_negative(
                     &format!("obstacles[{k}].friction_coefficient"),
                     o.friction_coefficient,
                 )?;
-                InteractionModel::rigid(n, t, mu).map_err(|source| ContactError::Terra {
-                    context: format!("{path} against obstacles[{k}]"),
-                    source,
+                WheelModelSpec::Rigid(RigidSpec {
+                    normal,
+                    tangential,
+                    friction_coefficient,
                 })
+                .build(&format!("{path} against obstacles[{k}]"), &params)
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(WheelPlan {
@@ -702,9 +592,7 @@ impl WheelSpec {
             body: self.body.clone(),
             x_bs,
             surface,
-            radius_m,
-            width_m,
-            rest_speed_m_per_s: self.rest_speed(path)?,
+            params,
             tracking,
             terrain,
             obstacles,
@@ -850,12 +738,18 @@ pub fn build_wheel_contacts(
         .into_iter()
         .map(|p| {
             let mut w = WheelContact::new(
-                p.name, model, &p.body, p.x_bs, p.surface, p.radius_m, p.width_m,
+                p.name,
+                model,
+                &p.body,
+                p.x_bs,
+                p.surface,
+                p.params.radius_m,
+                p.params.width_m,
             )?;
-            w.set_rest_speed(p.rest_speed_m_per_s);
+            w.set_rest_speed(p.params.rest_speed_m_per_s);
             w.set_tracking(p.tracking);
             if let (Some(surface), Some(m)) = (&terrain, p.terrain) {
-                let wong_reece = m.kind_name() == "wong-reece";
+                let wong_reece = m.kind() == WheelModelKind::WongReece;
                 w.add_surface("terrain", surface.clone(), Pose::identity(), m);
                 // Only the wong-reece model reloads along C.4; rigid and hybrid ignore ruts.
                 if let (Some(map), true) = (&memory, wong_reece) {

@@ -3,7 +3,7 @@
 
 use roverdyn_terramechanics::SoilDatabase;
 use roverdyn_terramechanics::models::hybrid::HybridModel;
-use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
+use roverdyn_terramechanics::models::tangential_spring::{self as spring, Coupling, KelvinVoigt};
 use roverdyn_terramechanics::models::wong_reece_model::WongReeceModel;
 use roverdyn_terramechanics::models::{ContactInput, WheelModel, WheelState};
 use roverdyn_terramechanics::wong_reece::{DEFAULT_QUADRATURE_POINTS, WongReece, WongReeceWheel};
@@ -52,6 +52,11 @@ fn hybrid_sticks_then_slides_at_the_capacity() {
     };
     let mut state = WheelState::default();
     let dt = 1e-3;
+    let fz = KN.stiffness_n_per_m * 0.003;
+    let cap = match &model {
+        WheelModel::Hybrid(h) => h.shear_capacity_n(fz, 0.25, 0.2),
+        _ => unreachable!(),
+    };
     let mut forces = Vec::new();
     for _ in 0..400 {
         let out = model.evaluate(&input, &state);
@@ -61,13 +66,15 @@ fn hybrid_sticks_then_slides_at_the_capacity() {
             out.dissipated_power_w
         );
         forces.push(out.force_n[0]);
-        model.commit(&input, &mut state, dt);
+        // As the contact component advances it: the extension integrates the slip, and the
+        // anchor slides to hold the spring force within the capacity.
+        let v = input.slip_velocity_m_per_s;
+        let y = &mut state.spring_extension_m;
+        for a in 0..2 {
+            y[a] += v[a] * dt;
+        }
+        spring::slide_anchor(KT, y, cap, Coupling::PerAxis);
     }
-    let fz = KN.stiffness_n_per_m * 0.003;
-    let cap = match &model {
-        WheelModel::Hybrid(h) => h.shear_capacity_n(fz, 0.25, 0.2),
-        _ => unreachable!(),
-    };
     // The force opposes the slip, grows while sticking and ends on the capacity (eq. 6).
     assert!(forces[1] < 0.0 && forces[10] < forces[1]);
     assert!(

@@ -11,10 +11,10 @@
 //! components along the wheel's heading and axle are the drawbar pull and the lateral force,
 //! and the wheel servo supplies the driving torque; the sinkage is the contact's penetration.
 //!
-//! The rig runs any of the scenario wheel models (`RigModel`): Wong-Reece, the seed's hybrid
-//! model, or Coulomb friction on rigid ground, so the seed's model can be compared with full
-//! terramechanics on the same carriage. The Wong-Reece wheel takes the same grousers,
-//! slip-sinkage and front bulldozing as the steady-state solver ([`WongReeceOptions`]), and runs
+//! The rig runs any model of the wheel-model registry ([`WheelModelSpec`]): Wong-Reece, the
+//! seed's hybrid model, or Coulomb friction on rigid ground, so the seed's model can be compared
+//! with full terramechanics on the same carriage. The Wong-Reece wheel takes the same grousers,
+//! slip-sinkage and front bulldozing as the steady-state solver ([`WongReeceSpec`]), and runs
 //! at any slip angle (the lateral force needs the soil's density for side bulldozing, as in the
 //! solver; without one the dynamic model has the lateral shear only).
 //!
@@ -29,6 +29,7 @@ use nalgebra::{Matrix3, Vector3};
 use roverdyn_contact::ContactError;
 use roverdyn_contact::InteractionModel;
 use roverdyn_contact::WheelContact;
+use roverdyn_contact::wheel_model::{WheelModelSpec, WheelParams, WongReeceSpec};
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::terrain::Plane;
 use roverdyn_geometry::wheel::Sphere;
@@ -36,19 +37,16 @@ use roverdyn_integrators::{IntegratorKind, IntegratorSettings};
 use roverdyn_multibody::{JointKind, JointSpec, Model, ModelBuilder, State};
 use roverdyn_sim::{Component, RunSettings, RunStatus, TimeSeries, simulate_assembly};
 use roverdyn_spatial::{Pose, SpatialInertia};
-use roverdyn_terramechanics::grousers::Grousers;
-use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
-use roverdyn_terramechanics::models::wong_reece_model::WongReeceModel;
 use roverdyn_terramechanics::slip::slip_ratio;
-use roverdyn_terramechanics::slip_sinkage::SlipSinkage;
-use roverdyn_terramechanics::wong_reece::{
-    DEFAULT_QUADRATURE_POINTS, MAX_SLIP_ANGLE_RAD, Operating,
-};
-use roverdyn_terramechanics::{Soil, SoilMemory, WongReece, WongReeceWheel};
+use roverdyn_terramechanics::wong_reece::{MAX_SLIP_ANGLE_RAD, Operating};
+use roverdyn_terramechanics::{Soil, SoilMemory, WongReece};
 use servo::VelocityServo;
 
 /// Gravity of the rig [m/s²].
 const G: f64 = 9.81;
+
+/// Below this axle and rim speed the rig's wheel reports no slip [m/s].
+const REST_SPEED_M_PER_S: f64 = 1e-3;
 
 /// The rig and the run.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,8 +57,9 @@ pub struct DynamicTestbed {
     pub width_m: f64,
     /// Vertical load on the wheel [N].
     pub load_n: f64,
-    /// The wheel-soil model, with its soil.
-    pub model: RigModel,
+    /// The wheel-soil model, with its options. A wong-reece wheel's normal damping is set by the
+    /// rig (critical for its vertical mode, per slip, see [`dynamic_wheel_test`]).
+    pub model: WheelModelSpec,
     /// Carriage speed V [m/s].
     pub speed_m_per_s: f64,
     /// Slip angle β [rad]: the wheel is yawed on the carriage so that its lateral velocity over
@@ -85,24 +84,9 @@ impl DynamicTestPoint {
 }
 
 impl DynamicTestbed {
-    /// A Wong-Reece rig for the given wheel, load and soil, with V = 0.1 m/s, 3 s per slip averaged over
-    /// the last 0.5 s, and RK4 at 1 ms.
-    pub fn new(radius_m: f64, width_m: f64, load_n: f64, soil: Soil) -> Self {
-        Self::with_model(
-            radius_m,
-            width_m,
-            load_n,
-            RigModel::WongReece {
-                soil,
-                c1: None,
-                c2: None,
-                options: WongReeceOptions::default(),
-            },
-        )
-    }
-
-    /// A rig for any wheel model, with the run settings of [`DynamicTestbed::new`].
-    pub fn with_model(radius_m: f64, width_m: f64, load_n: f64, model: RigModel) -> Self {
+    /// A rig for any wheel model, with V = 0.1 m/s, 3 s per slip averaged over the last 0.5 s,
+    /// and RK4 at 1 ms.
+    pub fn with_model(radius_m: f64, width_m: f64, load_n: f64, model: WheelModelSpec) -> Self {
         Self {
             radius_m,
             width_m,
@@ -115,53 +99,16 @@ impl DynamicTestbed {
             dt_s: 1e-3,
         }
     }
-}
 
-/// The Wong-Reece wheel's effects beyond the basic stress integration, as in
-/// [`WongReeceWheel`]; the default has none of them. Front bulldozing needs the soil density.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct WongReeceOptions {
-    /// Grousers (effective shear radius r + λ h, Ding et al. 2011).
-    pub grousers: Option<Grousers>,
-    /// Slip-sinkage exponent N = n0 + n1 i (Ding et al. 2011).
-    pub slip_sinkage: Option<SlipSinkage>,
-    /// Bekker's bulldozing resistance ahead of the wheel.
-    pub front_bulldozing: bool,
-}
-
-/// The wheel-soil model on the rig: the three models a scenario wheel can use.
-#[derive(Debug, Clone, PartialEq)]
-pub enum RigModel {
-    /// Wong-Reece stress integration; `None` takes the soil's published c1, c2.
-    WongReece {
-        /// The soil.
-        soil: Soil,
-        /// c1 of θm = (c1 + c2 i) θ1.
-        c1: Option<f64>,
-        /// c2 of θm = (c1 + c2 i) θ1.
-        c2: Option<f64>,
-        /// Grousers, slip-sinkage and front bulldozing, the same on the rig as in the
-        /// steady-state solver.
-        options: WongReeceOptions,
-    },
-    /// The seed's hybrid model (§3.4): Kelvin-Voigt springs capped by c A + Fn tan φ.
-    Hybrid {
-        /// The soil: its Bekker sinkage gives the contact area A, its c and φ the capacity.
-        soil: Soil,
-        /// Normal spring and damper.
-        normal: KelvinVoigt,
-        /// Longitudinal and lateral springs and dampers.
-        tangential: KelvinVoigt,
-    },
-    /// Coulomb friction μ Fn on rigid ground with Kelvin-Voigt springs.
-    Rigid {
-        /// Normal spring and damper.
-        normal: KelvinVoigt,
-        /// Tangential springs and dampers.
-        tangential: KelvinVoigt,
-        /// Friction coefficient μ [-].
-        friction_coefficient: f64,
-    },
+    /// What the wheel model reads of the rig's wheel.
+    fn wheel(&self) -> WheelParams {
+        WheelParams {
+            radius_m: self.radius_m,
+            width_m: self.width_m,
+            rest_speed_m_per_s: REST_SPEED_M_PER_S,
+            gravity_m_per_s2: G,
+        }
+    }
 }
 
 /// One slip's steady state, measured on the dynamic rig. Serialised with the keys of
@@ -197,38 +144,6 @@ pub struct DynamicTestPoint {
 
 fn invalid(field: &str, reason: String) -> ContactError {
     ContactError::invalid(format!("wheel_test.{field}"), reason)
-}
-
-fn wong_reece(
-    rig: &DynamicTestbed,
-    soil: &Soil,
-    c1: Option<f64>,
-    c2: Option<f64>,
-    options: WongReeceOptions,
-) -> Result<WongReece, ContactError> {
-    let coefficient = |key: &str, given: Option<f64>, published: Option<f64>| {
-        given.or(published).ok_or_else(|| {
-            invalid(
-                key,
-                format!("required: soil `{}` has no published {key}", soil.name),
-            )
-        })
-    };
-    let wheel = WongReeceWheel {
-        radius_m: rig.radius_m,
-        width_m: rig.width_m,
-        exit_angle_rad: 0.0,
-        c1: coefficient("c1", c1, soil.c1)?,
-        c2: coefficient("c2", c2, soil.c2)?,
-        grousers: options.grousers,
-        slip_sinkage: options.slip_sinkage,
-        front_bulldozing: options.front_bulldozing,
-        gravity_m_per_s2: G,
-    };
-    WongReece::new(wheel, DEFAULT_QUADRATURE_POINTS).map_err(|source| ContactError::Terra {
-        context: "wheel_test".into(),
-        source,
-    })
 }
 
 /// The rig's masses: the wheel carries a fifth of the load as its own weight.
@@ -407,43 +322,30 @@ pub fn dynamic_wheel_test(
         source,
     };
     let built = rig_model(rig)?;
-    let interaction: Box<dyn Fn(f64) -> Result<InteractionModel, ContactError>> = match &rig.model {
-        RigModel::WongReece {
-            soil,
-            c1,
-            c2,
-            options,
-        } => {
-            let wr = wong_reece(rig, soil, *c1, *c2, *options)?;
-            let m_vertical = built.wheel_mass_kg + built.slider_mass_kg;
-            Box::new(move |slip| {
-                let damping = wong_reece_damping(rig, &wr, soil, m_vertical, slip)?;
-                let model =
-                    WongReeceModel::new(wr.clone(), soil.clone(), damping, 1e-3).map_err(terra)?;
-                Ok(InteractionModel::wong_reece(model))
-            })
-        }
-        RigModel::Hybrid {
-            soil,
-            normal,
-            tangential,
-        } => {
-            let m = InteractionModel::hybrid(*normal, *tangential, soil.clone()).map_err(terra)?;
-            Box::new(move |_| Ok(m.clone()))
-        }
-        RigModel::Rigid {
-            normal,
-            tangential,
-            friction_coefficient,
-        } => {
-            let m = InteractionModel::rigid(*normal, *tangential, *friction_coefficient)
-                .map_err(terra)?;
-            Box::new(move |_| Ok(m.clone()))
-        }
+    let wheel = rig.wheel();
+    let m_vertical = built.wheel_mass_kg + built.slider_mass_kg;
+    // The stress integration does not depend on the slip: one solver for the damping estimates.
+    let solver = match &rig.model {
+        WheelModelSpec::WongReece(spec) => Some(spec.solver(&wheel).map_err(terra)?),
+        _ => None,
     };
     slips
         .iter()
-        .map(|&slip| run_one(rig, &built.model, interaction(slip)?, slip))
+        .map(|&slip| {
+            let model = match (&rig.model, &solver) {
+                (WheelModelSpec::WongReece(spec), Some(wr)) => {
+                    WheelModelSpec::WongReece(WongReeceSpec {
+                        normal_damping_n_s_per_m: wong_reece_damping(
+                            rig, wr, &spec.soil, m_vertical, slip,
+                        )?,
+                        ..spec.clone()
+                    })
+                }
+                (other, _) => other.clone(),
+            };
+            let interaction = model.build("wheel_test", &wheel)?;
+            run_one(rig, &built.model, &wheel, interaction, slip)
+        })
         .collect()
 }
 
@@ -483,10 +385,11 @@ fn wong_reece_damping(
 fn run_one(
     rig: &DynamicTestbed,
     model: &Model,
+    wheel_params: &WheelParams,
     interaction: InteractionModel,
     slip: f64,
 ) -> Result<DynamicTestPoint, ContactError> {
-    let r = rig.radius_m;
+    let r = wheel_params.radius_m;
     let v = rig.speed_m_per_s;
     let (sin_b, cos_b) = rig.slip_angle_rad.sin_cos();
     let omega = spin_for_slip(slip, v * cos_b, r);
@@ -499,9 +402,9 @@ fn run_one(
         x_bs,
         WheelSurface::Sphere(Sphere { radius_m: r }),
         r,
-        rig.width_m,
+        wheel_params.width_m,
     )?;
-    wheel.set_rest_speed(1e-3);
+    wheel.set_rest_speed(wheel_params.rest_speed_m_per_s);
     wheel.add_surface(
         "terrain",
         EnvironmentSurface::Plane(Plane { height_m: 0.0 }),

@@ -7,15 +7,32 @@
 //! drawbar pull and torque off the servos that impose the slip. The compliant models (the
 //! seed's hybrid model and Coulomb friction) are checked against their closed-form steady state.
 
+use roverdyn_contact::wheel_model::{HybridSpec, RigidSpec, WheelModelSpec, WongReeceSpec};
 use roverdyn_terramechanics::grousers::Grousers;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 use roverdyn_terramechanics::slip_sinkage::SlipSinkage;
 use roverdyn_terramechanics::testbed::sweep_at_slip_angle;
 use roverdyn_terramechanics::wong_reece::{DEFAULT_QUADRATURE_POINTS, WongReece, WongReeceWheel};
 use roverdyn_terramechanics::{PressureSinkage, Soil, SoilDatabase};
-use roverdyn_testbed::{
-    DynamicTestPoint, DynamicTestbed, RigModel, WongReeceOptions, dynamic_wheel_test,
-};
+use roverdyn_testbed::{DynamicTestPoint, DynamicTestbed, dynamic_wheel_test};
+
+/// The Wong-Reece options the tests vary; the default has none of them.
+#[derive(Debug, Clone, Copy, Default)]
+struct WongReeceOptions {
+    grousers: Option<Grousers>,
+    slip_sinkage: Option<SlipSinkage>,
+    front_bulldozing: bool,
+}
+
+/// The rig's Wong-Reece wheel on `soil` with its published c1, c2 and `options`.
+fn wong_reece(soil: &Soil, options: WongReeceOptions) -> WheelModelSpec {
+    WheelModelSpec::WongReece(WongReeceSpec {
+        grousers: options.grousers,
+        slip_sinkage: options.slip_sinkage,
+        front_bulldozing: options.front_bulldozing,
+        ..WongReeceSpec::published(soil.clone()).expect("the soil has published c1 and c2")
+    })
+}
 
 /// Runs the Wong-Reece rig on `soil` with `options` at `slips` and compares each steady state
 /// with the solver at the slip the rig measured, after `duration_s` per slip.
@@ -37,17 +54,7 @@ fn assert_rig_matches_solver_at(
     slips: &[f64],
 ) {
     let (r, b, load) = (0.15, 0.1, 100.0);
-    let mut rig = DynamicTestbed::with_model(
-        r,
-        b,
-        load,
-        RigModel::WongReece {
-            soil: soil.clone(),
-            c1: None,
-            c2: None,
-            options,
-        },
-    );
+    let mut rig = DynamicTestbed::with_model(r, b, load, wong_reece(soil, options));
     rig.duration_s = duration_s;
     rig.slip_angle_rad = beta;
     let dynamic = dynamic_wheel_test(&rig, slips).unwrap();
@@ -182,16 +189,14 @@ fn a_rig_that_does_not_settle_says_so() {
         0.15,
         0.1,
         100.0,
-        RigModel::WongReece {
-            soil: dry_sand(),
-            c1: None,
-            c2: None,
-            options: WongReeceOptions {
+        wong_reece(
+            &dry_sand(),
+            WongReeceOptions {
                 grousers: None,
                 slip_sinkage: Some(SlipSinkage { n1: 0.5, n2: 0.3 }),
                 front_bulldozing: false,
             },
-        },
+        ),
     );
     // The cycle grows out of the start-up transient (0.1 N of spread at 2 s) to its full size
     // by 4 s (8.0 N at 4 s and 8.0 N at 8 s): 80 times the 0.1 N that `settled` allows.
@@ -266,11 +271,11 @@ fn hybrid_rig_pulls_with_the_seeds_shear_capacity() {
         r,
         b,
         load,
-        RigModel::Hybrid {
+        WheelModelSpec::Hybrid(HybridSpec {
             soil: soil.clone(),
             normal,
             tangential,
-        },
+        }),
     );
     rig.duration_s = 2.0;
     let points = dynamic_wheel_test(&rig, &[0.2, 0.5, -0.3]).unwrap();
@@ -299,11 +304,11 @@ fn rigid_rig_pulls_with_coulomb_friction() {
         r,
         b,
         load,
-        RigModel::Rigid {
+        WheelModelSpec::Rigid(RigidSpec {
             normal,
             tangential,
             friction_coefficient: mu,
-        },
+        }),
     );
     rig.duration_s = 2.0;
     let points = dynamic_wheel_test(&rig, &[0.1, -0.1]).unwrap();

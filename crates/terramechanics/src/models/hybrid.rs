@@ -7,7 +7,7 @@
 //!   sinkage of the wheel under `Fn` (seed eq. C.10; `z = r (1 − cos θ1)`).
 
 use super::contact::{ContactInput, ContactOutput, WheelState};
-use super::rigid::{capped_springs_commit, capped_springs_output, check_kv};
+use super::rigid::{capped_springs_output, check_kv};
 use super::tangential_spring::{Coupling, KelvinVoigt};
 use crate::bekker_wheel;
 use crate::error::TerraError;
@@ -72,19 +72,5 @@ impl HybridModel {
             Coupling::PerAxis,
             |fz| self.shear_capacity_n(fz, r, b),
         )
-    }
-
-    /// Advances the spring anchors over an accepted step; released when contact is lost.
-    pub fn commit(&self, input: &ContactInput, state: &mut WheelState, dt_s: f64) {
-        let (r, b) = (input.radius_m, input.width_m);
-        capped_springs_commit(
-            self.normal,
-            self.tangential,
-            input,
-            state,
-            Coupling::PerAxis,
-            dt_s,
-            |fz| self.shear_capacity_n(fz, r, b),
-        );
     }
 }

@@ -42,20 +42,6 @@ impl RigidModel {
             |fz| mu * fz,
         )
     }
-
-    /// Advances the spring anchors over an accepted step; released when contact is lost.
-    pub fn commit(&self, input: &ContactInput, state: &mut WheelState, dt_s: f64) {
-        let mu = self.friction_coefficient;
-        capped_springs_commit(
-            self.normal,
-            self.tangential,
-            input,
-            state,
-            Coupling::Isotropic,
-            dt_s,
-            |fz| mu * fz,
-        );
-    }
 }
 
 /// Kelvin-Voigt normal force (seed eq. 4) and tangential springs (eq. 5) whose force is capped at
@@ -84,31 +70,6 @@ pub(crate) fn capped_springs_output(
         sinkage_m: 0.0,
         slip: 0.0,
     }
-}
-
-/// Advances the capped springs' anchors over an accepted step; released when contact is lost.
-pub(crate) fn capped_springs_commit(
-    normal: KelvinVoigt,
-    tangential: KelvinVoigt,
-    input: &ContactInput,
-    state: &mut WheelState,
-    coupling: Coupling,
-    dt_s: f64,
-    cap: impl Fn(f64) -> f64,
-) {
-    if input.penetration_m <= 0.0 {
-        state.spring_extension_m = [0.0; 2];
-        return;
-    }
-    let (fz, _) = spring::normal(normal, input.penetration_m, input.penetration_rate_m_per_s);
-    spring::commit(
-        tangential,
-        &mut state.spring_extension_m,
-        input.slip_velocity_m_per_s,
-        cap(fz),
-        coupling,
-        dt_s,
-    );
 }
 
 /// Checks a Kelvin-Voigt element: positive stiffness, non-negative damping.

@@ -90,20 +90,10 @@ pub fn tangential_dissipation(
         .sum()
 }
 
-/// Advances the extension over a step: `y += v dt`, then slides the anchor so that the spring
-/// force alone respects the capacity.
-pub fn commit(
-    kv: KelvinVoigt,
-    y: &mut [f64; 2],
-    v: [f64; 2],
-    capacity_n: f64,
-    coupling: Coupling,
-    dt_s: f64,
-) {
+/// Slides the anchor so that the spring force alone respects the capacity: the extension is
+/// clamped to `capacity / ks` (per axis, or in norm for isotropic Coulomb friction).
+pub fn slide_anchor(kv: KelvinVoigt, y: &mut [f64; 2], capacity_n: f64, coupling: Coupling) {
     let cap_y = capacity_n.max(0.0) / kv.stiffness_n_per_m;
-    for a in 0..2 {
-        y[a] += v[a] * dt_s;
-    }
     match coupling {
         Coupling::PerAxis => {
             for ya in y.iter_mut() {
@@ -158,9 +148,10 @@ mod tests {
     }
 
     #[test]
-    fn commit_slides_the_anchor_to_the_limit() {
-        let mut y = [0.0, 0.0];
-        commit(KV, &mut y, [1.0, 0.0], 50.0, Coupling::PerAxis, 0.01);
+    fn sliding_the_anchor_clamps_to_the_limit() {
+        // An extension of v dt = 1.0 × 0.01 m, beyond the 50 N / ks the capacity allows.
+        let mut y = [0.01, 0.0];
+        slide_anchor(KV, &mut y, 50.0, Coupling::PerAxis);
         assert!((y[0] - 50.0 / 1e5).abs() < 1e-15);
     }
 }

@@ -2,31 +2,25 @@
 
 use super::output::{LATERAL_CHART, SLIP_CHARTS, write_outputs};
 use super::soil::resolve_soil;
-use super::{
-    Args, check_density, wong_reece_coefficients, wong_reece_only_flag, wong_reece_options,
-};
+use super::{Args, wong_reece_only_flag, wong_reece_spec};
 use crate::cmd::Failure;
 use anyhow::anyhow;
+use roverdyn_contact::wheel_model::{HybridSpec, RigidSpec, WheelModelKind, WheelModelSpec};
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 use roverdyn_terramechanics::testbed;
-use roverdyn_testbed::{DynamicTestbed, RigModel, dynamic_wheel_test};
+use roverdyn_testbed::{DynamicTestbed, dynamic_wheel_test};
 use std::process::ExitCode;
 
-/// The wheel model on the dynamic rig, from `--model` and its flags.
-pub(super) fn rig_model(args: &Args) -> anyhow::Result<(RigModel, String)> {
-    if args.model == "wong-reece" {
-        let soil = resolve_soil(args)?;
-        let options = wong_reece_options(args)?;
-        check_density(args, &soil)?;
-        let (c1, c2) = wong_reece_coefficients(args, &soil)?;
-        let name = soil.name.clone();
-        let model = RigModel::WongReece {
-            soil,
-            c1: Some(c1),
-            c2: Some(c2),
-            options,
-        };
-        return Ok((model, name));
+/// The wheel model on the dynamic rig, from `--model` and its flags, with the name of its
+/// ground.
+pub(super) fn rig_model(
+    args: &Args,
+    kind: WheelModelKind,
+) -> anyhow::Result<(WheelModelSpec, String)> {
+    if kind == WheelModelKind::WongReece {
+        let spec = wong_reece_spec(args)?;
+        let name = spec.soil.name.clone();
+        return Ok((WheelModelSpec::WongReece(spec), name));
     }
     let model = &args.model;
     if let Some(flag) = wong_reece_only_flag(args) {
@@ -57,30 +51,28 @@ pub(super) fn rig_model(args: &Args) -> anyhow::Result<(RigModel, String)> {
         args.tangential_damping_n_s_per_m,
         0.1 * vertical_mass_kg,
     )?;
-    if args.model == "hybrid" {
+    if kind == WheelModelKind::Hybrid {
         let soil = resolve_soil(args)?;
         let name = soil.name.clone();
-        return Ok((
-            RigModel::Hybrid {
-                soil,
-                normal,
-                tangential,
-            },
-            name,
-        ));
+        let hybrid = HybridSpec {
+            soil,
+            normal,
+            tangential,
+        };
+        return Ok((WheelModelSpec::Hybrid(hybrid), name));
     }
     let friction_coefficient = required("friction-coefficient", args.friction_coefficient)?;
-    let rigid = RigModel::Rigid {
+    let rigid = WheelModelSpec::Rigid(RigidSpec {
         normal,
         tangential,
         friction_coefficient,
-    };
+    });
     Ok((rigid, format!("rigid ground, mu = {friction_coefficient}")))
 }
 
 /// The dynamic testbed: one time simulation per slip; prints what the steady-state mode prints,
 /// except thrust and resistance, which a rig's force sensors cannot separate.
-pub(super) fn run_dynamic(args: &Args) -> anyhow::Result<ExitCode> {
+pub(super) fn run_dynamic(args: &Args, kind: WheelModelKind) -> anyhow::Result<ExitCode> {
     let bad = |e: anyhow::Error| Failure::BadInput.wrap(e);
     if args.passes != 1 || args.exit_angle_deg != 0.0 {
         return Err(bad(anyhow!(
@@ -89,7 +81,7 @@ pub(super) fn run_dynamic(args: &Args) -> anyhow::Result<ExitCode> {
     }
     let slip_angle_rad = testbed::check_slip_angle(args.slip_angle_deg.to_radians())
         .map_err(|e| bad(anyhow::Error::from(e).context("--slip-angle-deg")))?;
-    let (model, soil_name) = rig_model(args).map_err(bad)?;
+    let (model, soil_name) = rig_model(args, kind).map_err(bad)?;
     let mut rig = DynamicTestbed::with_model(args.radius_m, args.width_m, args.load_n, model);
     rig.slip_angle_rad = slip_angle_rad;
     let points = dynamic_wheel_test(&rig, &args.slip).map_err(|e| Failure::BadInput.wrap(e))?;

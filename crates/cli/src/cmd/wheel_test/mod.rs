@@ -15,12 +15,12 @@ use crate::cmd::Failure;
 use anyhow::anyhow;
 use dynamic::run_dynamic;
 use output::{LATERAL_CHART, SLIP_CHARTS, json_line, print_table, write_outputs};
+use roverdyn_contact::wheel_model::{WheelModelKind, WheelParams, WongReeceSpec};
 use roverdyn_terramechanics::Soil;
 use roverdyn_terramechanics::grousers::Grousers;
 use roverdyn_terramechanics::slip_sinkage::SlipSinkage;
 use roverdyn_terramechanics::testbed;
-use roverdyn_terramechanics::wong_reece::{DEFAULT_QUADRATURE_POINTS, WongReece, WongReeceWheel};
-use roverdyn_testbed::WongReeceOptions;
+use roverdyn_terramechanics::wong_reece::{DEFAULT_QUADRATURE_POINTS, WongReece};
 use soil::resolve_soil;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -153,45 +153,28 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let bad = |e: anyhow::Error| Failure::BadInput.wrap(e);
-    let model = args.model.as_str();
-    if !["wong-reece", "hybrid", "rigid"].contains(&model) {
+    let kind = WheelModelKind::from_name("--model", &args.model).map_err(|e| bad(e.into()))?;
+    if kind != WheelModelKind::WongReece && !args.dynamic {
         return Err(bad(anyhow!(
-            "--model: unknown model `{model}`; known models: wong-reece, hybrid, rigid"
-        )));
-    }
-    if model != "wong-reece" && !args.dynamic {
-        return Err(bad(anyhow!(
-            "--model: `{model}` has no steady-state solver; add --dynamic, or use `wong-reece`"
+            "--model: `{}` has no steady-state solver; add --dynamic, or use `wong-reece`",
+            args.model
         )));
     }
     if args.dynamic {
-        return run_dynamic(&args);
+        return run_dynamic(&args, kind);
     }
     let slip_angle_rad = testbed::check_slip_angle(args.slip_angle_deg.to_radians())
         .map_err(|e| bad(anyhow::Error::from(e).context("--slip-angle-deg")))?;
-    let soil = resolve_soil(&args).map_err(bad)?;
-    let options = wong_reece_options(&args).map_err(bad)?;
-    check_density(&args, &soil).map_err(bad)?;
-    let (c1, c2) = wong_reece_coefficients(&args, &soil).map_err(bad)?;
-    let wheel = WongReeceWheel {
-        radius_m: args.radius_m,
-        width_m: args.width_m,
-        exit_angle_rad: args.exit_angle_deg.to_radians(),
-        c1,
-        c2,
-        grousers: options.grousers,
-        slip_sinkage: options.slip_sinkage,
-        front_bulldozing: options.front_bulldozing,
-        gravity_m_per_s2: 9.81,
-    };
-    let model =
-        WongReece::new(wheel, DEFAULT_QUADRATURE_POINTS).map_err(|e| Failure::BadInput.wrap(e))?;
+    let spec = wong_reece_spec(&args).map_err(bad)?;
+    let model = spec
+        .solver(&wheel_params(&args))
+        .map_err(|e| Failure::BadInput.wrap(e))?;
     if args.gradeability {
-        return print_gradeability(&args, &model, &soil);
+        return print_gradeability(&args, &model, &spec.soil);
     }
     let points = testbed::sweep_at_slip_angle(
         &model,
-        &soil,
+        &spec.soil,
         args.load_n,
         slip_angle_rad,
         &args.slip,
@@ -203,42 +186,61 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             println!("{}", json_line(p));
         }
     } else {
-        print_table(&soil, &args, &options, &points);
+        print_table(&args, &spec, &points);
     }
     if let Some(dir) = &args.out {
-        let rows: Vec<Vec<f64>> = points
-            .iter()
-            .map(|p| {
-                vec![
-                    p.slip,
-                    p.sinkage_m,
-                    p.entry_angle_rad,
-                    p.drawbar_pull_n,
-                    p.torque_nm,
-                    p.thrust_n,
-                    p.resistance_n,
-                    p.lateral_force_n,
-                ]
-            })
-            .collect();
-        let columns = [
-            "slip",
-            "sinkage_m",
-            "entry_angle_rad",
-            "drawbar_pull_n",
-            "torque_nm",
-            "thrust_n",
-            "resistance_n",
-            "lateral_force_n",
-        ];
-        let mut charts = SLIP_CHARTS.to_vec();
-        if slip_angle_rad != 0.0 {
-            charts.push(LATERAL_CHART);
-        }
-        write_outputs(dir, &soil.name, &columns, &rows, &charts)
-            .map_err(|e| Failure::Output.wrap(e))?;
+        write_sweep(dir, &spec.soil.name, slip_angle_rad, &points)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What the wheel model reads of the flags' wheel: the one source of its radius and width.
+fn wheel_params(args: &Args) -> WheelParams {
+    WheelParams {
+        radius_m: args.radius_m,
+        width_m: args.width_m,
+        rest_speed_m_per_s: 1e-3,
+        gravity_m_per_s2: 9.81,
+    }
+}
+
+/// `--out` of the steady-state sweep: the CSV and the charts.
+fn write_sweep(
+    dir: &std::path::Path,
+    soil_name: &str,
+    slip_angle_rad: f64,
+    points: &[testbed::TestPoint],
+) -> anyhow::Result<()> {
+    let rows: Vec<Vec<f64>> = points
+        .iter()
+        .map(|p| {
+            vec![
+                p.slip,
+                p.sinkage_m,
+                p.entry_angle_rad,
+                p.drawbar_pull_n,
+                p.torque_nm,
+                p.thrust_n,
+                p.resistance_n,
+                p.lateral_force_n,
+            ]
+        })
+        .collect();
+    let columns = [
+        "slip",
+        "sinkage_m",
+        "entry_angle_rad",
+        "drawbar_pull_n",
+        "torque_nm",
+        "thrust_n",
+        "resistance_n",
+        "lateral_force_n",
+    ];
+    let mut charts = SLIP_CHARTS.to_vec();
+    if slip_angle_rad != 0.0 {
+        charts.push(LATERAL_CHART);
+    }
+    write_outputs(dir, soil_name, &columns, &rows, &charts).map_err(|e| Failure::Output.wrap(e))
 }
 
 /// `--gradeability`: the steepest slope, printed as a line or one JSON object.
@@ -284,10 +286,29 @@ fn wong_reece_coefficients(args: &Args, soil: &Soil) -> anyhow::Result<(f64, f64
     Ok((pick("c1", args.c1, soil.c1)?, pick("c2", args.c2, soil.c2)?))
 }
 
-/// Grousers, slip-sinkage and front bulldozing from their flags. The grouser height and its
-/// shear fraction come together, and so do the slip-sinkage n1 and n2 (as the scenario's
-/// `[[contact.wheels]]` keys do). Their ranges are checked by `WongReece::new`.
-fn wong_reece_options(args: &Args) -> anyhow::Result<WongReeceOptions> {
+/// The Wong-Reece wheel from its flags: the soil, its options and c1, c2.
+pub(super) fn wong_reece_spec(args: &Args) -> anyhow::Result<WongReeceSpec> {
+    let soil = resolve_soil(args)?;
+    let (grousers, slip_sinkage) = wong_reece_options(args)?;
+    check_density(args, &soil)?;
+    let (c1, c2) = wong_reece_coefficients(args, &soil)?;
+    Ok(WongReeceSpec {
+        soil,
+        c1,
+        c2,
+        exit_angle_rad: args.exit_angle_deg.to_radians(),
+        quadrature_points: DEFAULT_QUADRATURE_POINTS,
+        grousers,
+        slip_sinkage,
+        front_bulldozing: args.front_bulldozing,
+        normal_damping_n_s_per_m: 0.0,
+    })
+}
+
+/// Grousers and slip-sinkage from their flags. The grouser height and its shear fraction come
+/// together, and so do the slip-sinkage n1 and n2 (as the scenario's `[[contact.wheels]]` keys
+/// do). Their ranges are checked by `WongReece::new`.
+fn wong_reece_options(args: &Args) -> anyhow::Result<(Option<Grousers>, Option<SlipSinkage>)> {
     let grousers = match (args.grouser_height_m, args.grouser_shear_fraction) {
         (Some(height_m), Some(shear_height_fraction)) => Some(Grousers {
             height_m,
@@ -316,11 +337,7 @@ fn wong_reece_options(args: &Args) -> anyhow::Result<WongReeceOptions> {
         ),
         (None, None) => None,
     };
-    Ok(WongReeceOptions {
-        grousers,
-        slip_sinkage,
-        front_bulldozing: args.front_bulldozing,
-    })
+    Ok((grousers, slip_sinkage))
 }
 
 /// Front bulldozing and the side force under a slip angle need the soil density.

@@ -2,10 +2,9 @@
 
 use super::Args;
 use anyhow::{Context, anyhow};
+use roverdyn_contact::wheel_model::WongReeceSpec;
 use roverdyn_plot::{LineChart, write_atomic};
-use roverdyn_terramechanics::Soil;
 use roverdyn_terramechanics::testbed::TestPoint;
-use roverdyn_testbed::WongReeceOptions;
 use std::path::Path;
 
 /// One plot of the sweep: file stem, title, y-axis label, and the plotted column.
@@ -44,12 +43,8 @@ pub(super) fn json_line(p: &TestPoint) -> serde_json::Value {
     })
 }
 
-pub(super) fn print_table(
-    soil: &Soil,
-    args: &Args,
-    options: &WongReeceOptions,
-    points: &[TestPoint],
-) {
+pub(super) fn print_table(args: &Args, spec: &WongReeceSpec, points: &[TestPoint]) {
+    let (soil, options) = (&spec.soil, spec);
     println!(
         "wong-reece wheel r = {} m, b = {} m, W = {} N on `{}` ({})",
         args.radius_m, args.width_m, args.load_n, soil.name, soil.citation
