@@ -9,6 +9,7 @@
 //! while in contact, and equal and opposite wrenches reach the wheel and terrain ports.
 //!
 //! - [`contact_frame`]: the 0-junction and the MTF (contact frame, relative twist, slip).
+//! - [`environment`]: the section's terrain and obstacles, built once and shared by its wheels.
 //! - [`interaction`]: the switched interaction model with its spring states and energy.
 //! - [`wheel_contact`]: [`WheelContact`], the component (terrain + any number of obstacles;
 //!   wrenches add at the wheel port).
@@ -19,6 +20,7 @@
 //! - [`spec`]: the scenario section `[contact]` (raw serde types, validation, building).
 
 pub mod contact_frame;
+pub mod environment;
 mod error;
 pub mod interaction;
 pub mod spec;
@@ -27,6 +29,7 @@ pub mod tracked_coords;
 pub mod wheel_contact;
 pub mod wheel_model;
 
+pub use environment::Environment;
 pub use error::ContactError;
 pub use interaction::InteractionModel;
 

@@ -56,6 +56,7 @@
 //! Degrees (`exit_angle_deg`, `rpy_deg`, soils' `friction_angle_deg`) are converted here and in
 //! the geometry and soil specs this section embeds, as the scenario loader's delegates.
 
+use crate::environment::Environment;
 use crate::error::ContactError;
 use crate::interaction::InteractionModel;
 use crate::terrain_memory::TerrainMemory;
@@ -65,7 +66,7 @@ use crate::wheel_model::{
 };
 use nalgebra::{DVector, Rotation3, Unit, Vector3};
 use roverdyn_geometry::contact::TrackingMethod;
-use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
+use roverdyn_geometry::shapes::WheelSurface;
 use roverdyn_geometry::spec::{ObstacleShapeSpec, ObstacleSpec, TerrainSpec, WheelShapeSpec};
 use roverdyn_geometry::wheel::Sphere;
 use roverdyn_multibody::{BodyId, Model};
@@ -76,6 +77,7 @@ use roverdyn_terramechanics::{Soil, SoilDatabase, SoilSpec};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::Arc;
 
 /// The whole `[contact]` section; empty by default (no contacts).
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
@@ -228,7 +230,7 @@ const TRACKING: [(&str, TrackingMethod); 2] = [
     ("kinematics", TrackingMethod::Kinematics),
 ];
 
-fn geometry_error(e: roverdyn_geometry::GeometryError) -> ContactError {
+pub(crate) fn geometry_error(e: roverdyn_geometry::GeometryError) -> ContactError {
     match e {
         roverdyn_geometry::GeometryError::Invalid { path, reason } => {
             ContactError::Invalid { path, reason }
@@ -601,7 +603,7 @@ impl WheelSpec {
 }
 
 impl ObstacleContactSpec {
-    fn geometry(&self) -> ObstacleSpec {
+    pub(crate) fn geometry(&self) -> ObstacleSpec {
         ObstacleSpec {
             shape: self.shape.clone(),
             position_m: self.position_m,
@@ -665,8 +667,9 @@ impl ContactSection {
     }
 }
 
-/// Validates `section` against `model` and builds one [`WheelContact`] per wheel; elevation-map
-/// paths are resolved against `base_dir` (the scenario file's directory).
+/// Validates `section` against `model` and builds one [`WheelContact`] per wheel, with its
+/// environment built here; elevation-map paths are resolved against `base_dir` (the scenario
+/// file's directory).
 pub fn build_components(
     model: &Model,
     section: &ContactSection,
@@ -678,16 +681,17 @@ pub fn build_components(
         .collect())
 }
 
-/// As [`build_components`], for a run starting at the configuration `q0`: wheels with
-/// `tracking = "kinematics"` start their contact coordinates from the initial-contact search
-/// at `q0` ([`WheelContact::initialize`]) instead of seeding them after the first step.
+/// As [`build_components`] in the already built `environment` of `section`, for a run starting
+/// at the configuration `q0`: wheels with `tracking = "kinematics"` start their contact
+/// coordinates from the initial-contact search at `q0` ([`WheelContact::initialize`]) instead
+/// of seeding them after the first step.
 pub fn build_components_at(
     model: &Model,
     section: &ContactSection,
-    base_dir: &Path,
+    environment: &Environment,
     q0: &DVector<f64>,
 ) -> Result<Vec<Box<dyn Component>>, ContactError> {
-    let mut wheels = build_wheel_contacts(model, section, base_dir)?;
+    let mut wheels = wheels_in(model, section, section.plans(model)?, environment)?;
     for w in &mut wheels {
         if w.tracking() == TrackingMethod::Kinematics {
             w.initialize(model, q0)?;
@@ -706,28 +710,17 @@ pub fn build_wheel_contacts(
     base_dir: &Path,
 ) -> Result<Vec<WheelContact>, ContactError> {
     let plans = section.plans(model)?;
-    let terrain: Option<EnvironmentSurface> = section
-        .terrain
-        .as_ref()
-        .map(|t| t.build("terrain", base_dir))
-        .transpose()
-        .map_err(geometry_error)?;
-    let obstacles: Vec<(String, EnvironmentSurface, Pose)> = section
-        .obstacles
-        .iter()
-        .enumerate()
-        .map(|(k, o)| {
-            let (s, x_wo) = o
-                .geometry()
-                .build(&format!("obstacles[{k}]"))
-                .map_err(geometry_error)?;
-            Ok((
-                o.name.clone().unwrap_or_else(|| format!("obstacle{k}")),
-                s,
-                x_wo,
-            ))
-        })
-        .collect::<Result<_, ContactError>>()?;
+    let environment = Environment::build(section, base_dir)?;
+    wheels_in(model, section, plans, &environment)
+}
+
+/// The planned wheels in `environment`: every wheel shares its terrain and obstacle surfaces.
+fn wheels_in(
+    model: &Model,
+    section: &ContactSection,
+    plans: Vec<WheelPlan>,
+    environment: &Environment,
+) -> Result<Vec<WheelContact>, ContactError> {
     // One map for the whole section, so that the wheels roll in each other's ruts; wheels
     // register in file order.
     let memory = section
@@ -748,16 +741,16 @@ pub fn build_wheel_contacts(
             )?;
             w.set_rest_speed(p.params.rest_speed_m_per_s);
             w.set_tracking(p.tracking);
-            if let (Some(surface), Some(m)) = (&terrain, p.terrain) {
+            if let (Some(surface), Some(m)) = (&environment.terrain, p.terrain) {
                 let wong_reece = m.kind() == WheelModelKind::WongReece;
-                w.add_surface("terrain", surface.clone(), Pose::identity(), m);
+                w.add_surface("terrain", Arc::clone(surface), Pose::identity(), m);
                 // Only the wong-reece model reloads along C.4; rigid and hybrid ignore ruts.
                 if let (Some(map), true) = (&memory, wong_reece) {
                     w.set_terrain_memory("terrain", map)?;
                 }
             }
-            for ((label, s, x_wo), m) in obstacles.iter().zip(p.obstacles) {
-                w.add_surface(label.clone(), s.clone(), *x_wo, m);
+            for (o, m) in environment.obstacles.iter().zip(p.obstacles) {
+                w.add_surface(o.label.clone(), Arc::clone(&o.surface), o.x_wo, m);
             }
             Ok(w)
         })

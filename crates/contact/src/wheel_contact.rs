@@ -45,12 +45,14 @@ use roverdyn_system::{Component, ComponentPower, MechanismView, PortEfforts, Por
 use roverdyn_terramechanics::SoilMemory;
 use roverdyn_terramechanics::models::{ContactInput, WheelState};
 use roverdyn_terramechanics::slip::slip_ratio;
+use std::sync::Arc;
 
 /// One environment surface the wheel may touch.
 #[derive(Debug, Clone)]
 struct Pair {
     label: String,
-    surface: EnvironmentSurface,
+    /// Shared with the section's other wheels (see [`crate::environment`]).
+    surface: Arc<EnvironmentSurface>,
     x_we: Pose,
     interaction: InteractionModel,
     /// Offset of its two spring states in the component's state slice, if it has springs.
@@ -199,13 +201,13 @@ impl WheelContact {
     pub fn add_surface(
         &mut self,
         label: impl Into<String>,
-        surface: EnvironmentSurface,
+        surface: impl Into<Arc<EnvironmentSurface>>,
         x_we: Pose,
         interaction: InteractionModel,
     ) -> &mut Self {
         self.pairs.push(Pair {
             label: label.into(),
-            surface,
+            surface: surface.into(),
             x_we,
             interaction,
             state_offset: None,
@@ -216,6 +218,14 @@ impl WheelContact {
         });
         self.layout_states();
         self
+    }
+
+    /// The environment surface of the pair `label`, shared with the other wheels of a section.
+    pub fn surface(&self, label: &str) -> Option<&Arc<EnvironmentSurface>> {
+        self.pairs
+            .iter()
+            .find(|p| p.label == label)
+            .map(|p| &p.surface)
     }
 
     /// Makes the pair `label` (a wong-reece terrain) read and write the shared terrain memory
@@ -282,7 +292,7 @@ impl WheelContact {
         let x_ws = self.port.pose(&ws);
         for p in &mut self.pairs {
             let x_es = p.x_we.inverse() * x_ws; // B.18
-            let sol = initial_contact(&p.surface, &self.wheel, &x_es, &self.search).map_err(
+            let sol = initial_contact(&*p.surface, &self.wheel, &x_es, &self.search).map_err(
                 |source| ContactError::Geometry {
                     context: format!("{} against {}", self.name, p.label),
                     source,
@@ -350,14 +360,14 @@ impl WheelContact {
         {
             return Ok(solved);
         }
-        let global = || initial_contact(&p.surface, &self.wheel, x_es, &self.search);
+        let global = || initial_contact(&*p.surface, &self.wheel, x_es, &self.search);
         // Before the first accepted step the closest pair at the initial pose is the warm
         // start: the global search costs milliseconds, a projection microseconds.
         let Some(w) = p.warm.or(p.initial) else {
             return global();
         };
         match project(
-            &p.surface,
+            &*p.surface,
             &self.wheel,
             x_es,
             w.uv1,
@@ -392,7 +402,7 @@ impl WheelContact {
         // computed them (its solution's frame 1); tracked coordinates need them evaluated.
         let (coords, env_frame) = match tracked {
             Some(c) => {
-                let g1 = roverdyn_geometry::LocalGeometry::outward(&p.surface, c.uv1[0], c.uv1[1])
+                let g1 = roverdyn_geometry::LocalGeometry::outward(&*p.surface, c.uv1[0], c.uv1[1])
                     .map_err(geo)?;
                 (c, g1.frame)
             }
@@ -517,7 +527,7 @@ impl WheelContact {
             match tracked_coords::read(&states[o..o + COORD_STATES]) {
                 Some(c) => {
                     let v_es_e = p.x_we.ad_twist_inv(v_wb_w);
-                    let r = contact_rate(&p.surface, &self.wheel, &c, &v_es_e)?;
+                    let r = contact_rate(&*p.surface, &self.wheel, &c, &v_es_e)?;
                     tracked_coords::write_rate(&r, out);
                 }
                 None => out.fill(0.0),

@@ -5,7 +5,9 @@ mod common;
 
 use common::*;
 use nalgebra::Vector3;
-use roverdyn_contact::{ContactError, ContactSection, build_components, build_components_at};
+use roverdyn_contact::{
+    ContactError, ContactSection, Environment, build_components, build_components_at,
+};
 use roverdyn_sim::{RunStatus, simulate_assembly};
 use std::path::Path;
 
@@ -200,7 +202,8 @@ fn kinematics_tracking_from_the_section_reaches_the_static_deflection() {
     ));
     let s0 = free_state(&model, [0.0, 0.0, 0.205], [0.0; 3], [0.0; 3]);
     let seeded_later = build_components(&model, &c, Path::new(".")).unwrap();
-    let seeded_at_start = build_components_at(&model, &c, Path::new("."), &s0.q).unwrap();
+    let env = Environment::build(&c, Path::new(".")).unwrap();
+    let seeded_at_start = build_components_at(&model, &c, &env, &s0.q).unwrap();
     // Springs (2) and coordinates (7) for each of the terrain and the rock.
     assert_eq!(seeded_later[0].n_states(), 2 * (2 + 7));
     let mut x0 = vec![0.0; 18];

@@ -33,12 +33,19 @@ pub struct Scenario {
     /// How far the file's initial state was from satisfying the loop closures, and how far the
     /// projected one is; `None` without loops.
     pub assembly: Option<Assembly>,
+    /// The `[contact]` terrain and obstacles, built once here (an elevation map is read once)
+    /// and shared by every wheel of every run.
+    pub contact_environment: roverdyn_contact::Environment,
 }
 
 impl Scenario {
     /// Fresh components for one run from the initial state (see [`ScenarioSpec::components`]).
     pub fn components(&self) -> Result<Vec<Box<dyn Component>>, ScenarioError> {
-        self.spec.components(&self.model, &self.initial_state.q)
+        self.spec.components(
+            &self.model,
+            &self.contact_environment,
+            &self.initial_state.q,
+        )
     }
 }
 
@@ -65,8 +72,14 @@ impl ScenarioSpec {
         } else {
             None
         };
+        self.contact
+            .validate(&model)
+            .map_err(|e| self.contact_error(e))?;
+        let contact_environment =
+            roverdyn_contact::Environment::build(&self.contact, self.base_dir())
+                .map_err(|e| self.contact_error(e))?;
         // Build the components once now, so that a bad connection is reported at load time.
-        self.components(&model, &state.q)?;
+        self.components(&model, &contact_environment, &state.q)?;
         let settings = self.settings;
         Ok(Scenario {
             spec: self,
@@ -74,6 +87,7 @@ impl ScenarioSpec {
             initial_state: state,
             settings,
             assembly,
+            contact_environment,
         })
     }
 
@@ -96,31 +110,41 @@ impl ScenarioSpec {
         builder.build().map_err(|e| self.map_build_error(e))
     }
 
-    /// Fresh components for one run of `model`: the wheel contacts and the drivetrain, if any.
-    /// Each run needs its own, because components carry mutable state (warm starts, spring
-    /// anchors). Elevation maps are read relative to the scenario file's folder; wheels that track
-    /// their contact by the contact equations start from the closest pairs at configuration `q0`.
+    /// Fresh components for one run of `model` in the built contact `environment`: the wheel
+    /// contacts and the drivetrain, if any. Each run needs its own, because components carry
+    /// mutable state (warm starts, spring anchors); the environment they touch is shared. Wheels
+    /// that track their contact by the contact equations start from the closest pairs at
+    /// configuration `q0`.
     pub fn components(
         &self,
         model: &Model,
+        environment: &roverdyn_contact::Environment,
         q0: &DVector<f64>,
     ) -> Result<Vec<Box<dyn Component>>, ScenarioError> {
-        let base_dir = self.file.parent().unwrap_or(std::path::Path::new("."));
         let mut components =
-            roverdyn_contact::build_components_at(model, &self.contact, base_dir, q0).map_err(
-                |e| match e {
-                    roverdyn_contact::ContactError::Invalid { path, reason } => {
-                        self.error(format!("contact.{path}"), reason)
-                    }
-                    other => self.error("contact", other.to_string()),
-                },
-            )?;
+            roverdyn_contact::build_components_at(model, &self.contact, environment, q0)
+                .map_err(|e| self.contact_error(e))?;
         if let Some(d) = &self.drivetrain {
             let c = roverdyn_bondgraph::component::build_component(d, model)
                 .map_err(|e| self.error(e.path, e.reason))?;
             components.push(Box::new(c));
         }
         Ok(components)
+    }
+
+    /// Elevation maps are read relative to the scenario file's folder.
+    fn base_dir(&self) -> &std::path::Path {
+        self.file.parent().unwrap_or(std::path::Path::new("."))
+    }
+
+    /// A `[contact]` error, with its field path under `contact.`.
+    fn contact_error(&self, e: roverdyn_contact::ContactError) -> ScenarioError {
+        match e {
+            roverdyn_contact::ContactError::Invalid { path, reason } => {
+                self.error(format!("contact.{path}"), reason)
+            }
+            other => self.error("contact", other.to_string()),
+        }
     }
 
     /// The file's joint coordinates and rates written into the neutral state.

@@ -66,3 +66,35 @@ fn drivetrain_errors_name_the_section_field() {
         "{e}"
     );
 }
+
+/// The contact environment is built once, when the scenario is: a run's components come from
+/// the built surfaces, so an elevation map is read once however many runs are started (here
+/// the file is gone before the first run).
+#[test]
+fn an_elevation_map_is_read_once_per_scenario() {
+    let dir = std::env::temp_dir().join(format!("roverdyn-scenario-dem-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut grid = String::from("ncols 5\nnrows 5\nxllcenter -4\nyllcenter -4\ncellsize 2\n");
+    for _ in 0..5 {
+        grid += "0 0 0 0 0\n";
+    }
+    std::fs::write(dir.join("flat.asc"), grid).unwrap();
+    let (_, text) = example("ball_rolling_down_slope.toml");
+    let text = text.replace(
+        "kind = \"inclined_plane\"\nslope_deg = 20.0\ndownhill_azimuth_deg = 0.0\n",
+        "kind = \"dem\"\nformat = \"ascii_grid\"\npath = \"flat.asc\"\n",
+    );
+    assert!(
+        text.contains("flat.asc"),
+        "the example's terrain block changed"
+    );
+    let file = dir.join("dem.toml");
+    let scenario = roverdyn_scenario::parse_spec(&file, &text)
+        .unwrap()
+        .build()
+        .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    for _run in 0..2 {
+        assert_eq!(scenario.components().unwrap().len(), 1);
+    }
+}
