@@ -25,7 +25,9 @@
 
 mod servo;
 
-use nalgebra::{Matrix3, Vector3};
+pub use servo::VelocityServo;
+
+pub use nalgebra::{Matrix3, Vector3};
 use roverdyn_contact::ContactError;
 use roverdyn_contact::InteractionModel;
 use roverdyn_contact::WheelContact;
@@ -40,7 +42,6 @@ use roverdyn_spatial::{Pose, SpatialInertia};
 use roverdyn_terramechanics::slip::slip_ratio;
 use roverdyn_terramechanics::wong_reece::{MAX_SLIP_ANGLE_RAD, Operating};
 use roverdyn_terramechanics::{Soil, SoilMemory, WongReece};
-use servo::VelocityServo;
 
 /// Gravity of the rig [m/s²].
 const G: f64 = 9.81;
@@ -429,6 +430,7 @@ fn run_one(
             joint: "travel".into(),
             dof: dx,
             target: v,
+            reverse_at_s: f64::INFINITY,
             kp: 2.0 * bw * m_x,
             ki: bw * bw * m_x,
         },
@@ -437,6 +439,7 @@ fn run_one(
             joint: "sideways".into(),
             dof: dy,
             target: 0.0,
+            reverse_at_s: f64::INFINITY,
             kp: 2.0 * bw * m_x,
             ki: bw * bw * m_x,
         },
@@ -445,6 +448,7 @@ fn run_one(
             joint: "spin".into(),
             dof: dw,
             target: omega,
+            reverse_at_s: f64::INFINITY,
             kp: 2.0 * bw * i_w,
             ki: bw * bw * i_w,
         },

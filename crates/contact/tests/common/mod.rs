@@ -2,18 +2,21 @@
 
 #![allow(dead_code)] // each test file uses its own subset
 
-use nalgebra::{DVector, Matrix3, Vector3};
+use nalgebra::Vector3;
 use roverdyn_contact::{InteractionModel, WheelContact};
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::terrain::Plane;
 use roverdyn_geometry::wheel::Sphere;
 use roverdyn_integrators::{IntegratorKind, IntegratorSettings};
-use roverdyn_multibody::{JointKind, JointSpec, Model, ModelBuilder, State};
+use roverdyn_multibody::Model;
 use roverdyn_sim::{RunOutcome, RunSettings, TimeSeries};
-use roverdyn_spatial::{Pose, SpatialInertia};
+use roverdyn_spatial::Pose;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 
 pub mod rig;
+
+use roverdyn_test_support::free_body;
+pub use roverdyn_test_support::free_state;
 
 pub const G: f64 = 9.81;
 
@@ -29,30 +32,8 @@ pub fn rk4(duration_s: f64, dt_s: f64, sample_interval_s: f64) -> RunSettings {
 
 /// A solid sphere (I = 2/5 m r²) on a free joint, gravity `g_w`.
 pub fn ball(mass: f64, radius: f64, g_w: Vector3<f64>) -> Model {
-    let mut b = ModelBuilder::new();
-    b.set_gravity(g_w);
     let i = 0.4 * mass * radius * radius;
-    let body = b.add_body(
-        "ball",
-        SpatialInertia::new(mass, Vector3::zeros(), Matrix3::from_diagonal_element(i)),
-    );
-    b.add_joint(JointSpec::new(
-        "float",
-        JointKind::Free,
-        None,
-        body,
-        Pose::identity(),
-    ))
-    .unwrap();
-    b.build().unwrap()
-}
-
-/// Free-body state at `p` (identity orientation), body twist `[w; v]`.
-pub fn free_state(model: &Model, p: [f64; 3], w: [f64; 3], v: [f64; 3]) -> State {
-    let mut s = State::neutral(model);
-    s.q = DVector::from_row_slice(&[p[0], p[1], p[2], 1.0, 0.0, 0.0, 0.0]);
-    s.v = DVector::from_row_slice(&[w[0], w[1], w[2], v[0], v[1], v[2]]);
-    s
+    free_body("ball", mass, [i; 3], g_w)
 }
 
 pub fn kv(k: f64, d: f64) -> KelvinVoigt {

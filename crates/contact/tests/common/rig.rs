@@ -12,66 +12,8 @@ use roverdyn_contact::WheelContact;
 use roverdyn_multibody::{JointKind, JointSpec, Model, ModelBuilder, State};
 use roverdyn_sim::{RunOutcome, RunStatus, TimeSeries, simulate_assembly};
 use roverdyn_spatial::{Pose, SpatialInertia};
-use roverdyn_system::{Component, ComponentPower, MechanismView, PortEfforts, PortUse};
-
-/// Holds a joint rate at `target` (at `−target` from `reverse_at_s` on) with
-/// `τ = kp e + ki ∫e` (an ideal source: supplies τ q̇).
-struct Servo {
-    name: String,
-    joint: String,
-    dof: usize,
-    target: f64,
-    reverse_at_s: f64,
-    gains: [f64; 2],
-}
-
-impl Servo {
-    fn target_at(&self, t: f64) -> f64 {
-        if t < self.reverse_at_s {
-            self.target
-        } else {
-            -self.target
-        }
-    }
-
-    fn effort(&self, t: f64, rate: f64, integral: f64) -> f64 {
-        self.gains[0] * (self.target_at(t) - rate) + self.gains[1] * integral
-    }
-}
-
-impl Component for Servo {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn ports(&self) -> Vec<PortUse> {
-        vec![PortUse::joint_effort(self.joint.clone())]
-    }
-    fn n_states(&self) -> usize {
-        1
-    }
-    fn evaluate(
-        &mut self,
-        view: &MechanismView<'_>,
-        states: &[f64],
-        rates: &mut [f64],
-        efforts: &mut PortEfforts,
-    ) -> ComponentPower {
-        let rate = view.v[self.dof];
-        let tau = self.effort(view.t, rate, states[0]);
-        rates[0] = self.target_at(view.t) - rate;
-        efforts.tau[self.dof] += tau;
-        ComponentPower {
-            supplied_w: tau * rate,
-            dissipated_w: 0.0,
-        }
-    }
-    fn signal_names(&self) -> Vec<String> {
-        vec!["effort".into()]
-    }
-    fn signals(&self, view: &MechanismView<'_>, states: &[f64], out: &mut Vec<f64>) {
-        out.push(self.effort(view.t, view.v[self.dof], states[0]));
-    }
-}
+use roverdyn_system::Component;
+use roverdyn_test_support::VelocityServo;
 
 /// The rig's wheels and operating point. Wheel `w` is body `wheel_<w>` on joints `lift_<w>`
 /// (slider) and `spin_<w>` (axle), driven by servo `drive_<w>`; the carriage is `travel`.
@@ -163,26 +105,28 @@ impl Rig {
             .into_iter()
             .map(|w| Box::new(w) as Box<dyn Component>)
             .collect();
-        comps.push(Box::new(Servo {
+        comps.push(Box::new(VelocityServo {
             name: "carriage".into(),
             joint: "travel".into(),
             dof: dx,
             target: self.speed_m_per_s,
             reverse_at_s,
-            gains: [2.0 * bw * m_all, bw * bw * m_all],
+            kp: 2.0 * bw * m_all,
+            ki: bw * bw * m_all,
         }));
         for w in names {
             let (qz, _) = dofs(model, &format!("lift_{w}"));
             let (_, dw) = dofs(model, &format!("spin_{w}"));
             s0.q[qz] = r;
             s0.v[dw] = omega;
-            comps.push(Box::new(Servo {
+            comps.push(Box::new(VelocityServo {
                 name: format!("drive_{w}"),
                 joint: format!("spin_{w}"),
                 dof: dw,
                 target: omega,
                 reverse_at_s,
-                gains: [2.0 * bw * i_w, bw * bw * i_w],
+                kp: 2.0 * bw * i_w,
+                ki: bw * bw * i_w,
             }));
         }
         let out = simulate_assembly(model, comps, &s0, &rk4(duration_s, 1e-3, 0.01), &mut |_| {})

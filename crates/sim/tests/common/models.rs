@@ -2,7 +2,7 @@
 
 #![allow(dead_code)]
 
-use nalgebra::{DVector, Matrix3, Unit, Vector3};
+use nalgebra::{Matrix3, Unit, Vector3};
 use roverdyn_integrators::{IntegratorKind, IntegratorSettings};
 use roverdyn_multibody::{JointKind, JointSpec, LoopKind, LoopSpec, Model, ModelBuilder, State};
 use roverdyn_sim::RunSettings;
@@ -87,38 +87,17 @@ pub fn double_pendulum(m1: f64, m2: f64, l1: f64, l2: f64) -> Model {
 
 /// One free body with principal inertia `i` (kg·m²), centre of mass at its origin.
 pub fn free_body(mass: f64, i: [f64; 3], gravity: bool) -> Model {
-    let mut b = ModelBuilder::new();
-    b.set_gravity(if gravity {
+    let g_w = if gravity {
         Vector3::new(0.0, 0.0, -G)
     } else {
         Vector3::zeros()
-    });
-    let body = b.add_body(
-        "body",
-        SpatialInertia::new(
-            mass,
-            Vector3::zeros(),
-            Matrix3::from_diagonal(&Vector3::from(i)),
-        ),
-    );
-    b.add_joint(JointSpec::new(
-        "float",
-        JointKind::Free,
-        None,
-        body,
-        Pose::identity(),
-    ))
-    .unwrap();
-    b.build().unwrap()
+    };
+    roverdyn_test_support::free_body("body", mass, i, g_w)
 }
 
-/// Initial state of a free body at `p` with identity orientation and body twist `[w; v]`.
-pub fn free_state(model: &Model, p: [f64; 3], w: [f64; 3], v_b: [f64; 3]) -> State {
-    let mut s = State::neutral(model);
-    s.q = DVector::from_row_slice(&[p[0], p[1], p[2], 1.0, 0.0, 0.0, 0.0]);
-    s.v = DVector::from_row_slice(&[w[0], w[1], w[2], v_b[0], v_b[1], v_b[2]]);
-    s
-}
+// Not every test binary that includes this module starts a free body.
+#[allow(unused_imports)]
+pub use roverdyn_test_support::free_state;
 
 /// A uniform slender rod of mass `m` and length `l` along body −z from its origin.
 fn rod_down(m: f64, l: f64) -> SpatialInertia {
