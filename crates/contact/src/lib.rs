@@ -9,22 +9,29 @@
 //! while in contact, and equal and opposite wrenches reach the wheel and terrain ports.
 //!
 //! - [`contact_frame`]: the 0-junction and the MTF (contact frame, relative twist, slip).
+//! - [`environment`]: the section's terrain and obstacles, built once and shared by its wheels.
 //! - [`interaction`]: the switched interaction model with its spring states and energy.
 //! - [`wheel_contact`]: [`WheelContact`], the component (terrain + any number of obstacles;
 //!   wrenches add at the wheel port).
 //! - [`tracked_coords`]: the contact coordinates as states (kinematics tracking).
+//! - [`wheel_model`]: the one registry of wheel–soil models ([`WheelModelSpec`] and its
+//!   `build`), filled by the scenario section, the CLI's `wheel-test` and the dynamic testbed.
 //! - [`spec`]: the scenario section `[contact]` (raw serde types, validation, building).
 
 pub mod contact_frame;
+pub mod environment;
 mod error;
 pub mod interaction;
 pub mod spec;
 pub mod tracked_coords;
 pub mod wheel_contact;
+pub mod wheel_model;
 
+pub use environment::Environment;
 pub use error::ContactError;
 pub use interaction::InteractionModel;
 
 pub use roverdyn_geometry::contact::TrackingMethod;
 pub use spec::{ContactSection, build_components, build_components_at, build_wheel_contacts};
 pub use wheel_contact::{PairReading, WheelContact};
+pub use wheel_model::{WheelModelKind, WheelModelSpec, WheelParams};

@@ -14,7 +14,6 @@ pub mod recorder;
 mod run;
 pub mod state;
 mod system;
-pub mod testbed;
 pub mod timings;
 
 pub use output::{OutputError, TimeSeries, write_csv, write_json};
