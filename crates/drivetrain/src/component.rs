@@ -21,7 +21,9 @@ use crate::probe::Probe;
 use roverdyn_bondgraph::{BondId, ElementId, ElementKind, EvalError, PortCausality};
 use roverdyn_bondgraph::{System, Workspace};
 use roverdyn_multibody::Model;
-use roverdyn_system::{Component, ComponentPower, Gives, MechanismView, PortEfforts, PortUse};
+use roverdyn_system::{
+    Component, ComponentPower, ComponentStates, Gives, MechanismView, PortEfforts, PortUse,
+};
 use std::cell::RefCell;
 
 /// One joint port: a graph port and the joint it drives.
@@ -375,12 +377,12 @@ impl Component for BondGraphComponent {
     fn evaluate(
         &mut self,
         view: &MechanismView<'_>,
-        states: &[f64],
+        states: ComponentStates<'_>,
         rates: &mut [f64],
         efforts: &mut PortEfforts,
     ) -> ComponentPower {
         let s = self.scratch.get_mut();
-        match Self::run(&self.system, &self.links, s, view, states) {
+        match Self::run(&self.system, &self.links, s, view, states.continuous) {
             Ok(power) => {
                 rates.copy_from_slice(&s.dx[..self.n_states]);
                 for l in &self.links {
@@ -401,9 +403,9 @@ impl Component for BondGraphComponent {
         }
     }
 
-    fn stored_energy(&self, _view: &MechanismView<'_>, states: &[f64]) -> f64 {
+    fn stored_energy(&self, _view: &MechanismView<'_>, states: ComponentStates<'_>) -> f64 {
         // H(x) reads only the storage elements' states, which come first in x.
-        self.system.stored_energy(states)
+        self.system.stored_energy(states.continuous)
     }
 
     fn signal_names(&self) -> Vec<String> {
@@ -418,10 +420,11 @@ impl Component for BondGraphComponent {
         names
     }
 
-    fn signals(&self, view: &MechanismView<'_>, states: &[f64], out: &mut Vec<f64>) {
+    fn signals(&self, view: &MechanismView<'_>, states: ComponentStates<'_>, out: &mut Vec<f64>) {
         let mut s = self.scratch.borrow_mut();
         let n = 3 * self.links.len() + 2 + self.outputs.len();
-        let Ok(power) = Self::run(&self.system, &self.links, &mut s, view, states) else {
+        let Ok(power) = Self::run(&self.system, &self.links, &mut s, view, states.continuous)
+        else {
             out.extend(std::iter::repeat_n(f64::NAN, n));
             return;
         };
@@ -432,7 +435,7 @@ impl Component for BondGraphComponent {
         }
         out.extend([power.supplied_w, power.dissipated_w]);
         for (_, p) in &self.outputs {
-            out.push(self.probe(&s, states, *p));
+            out.push(self.probe(&s, states.continuous, *p));
         }
     }
 }
