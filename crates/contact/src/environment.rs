@@ -2,8 +2,9 @@
 //! once per scenario build and shared by every wheel (`Arc`), so that an elevation map is read
 //! and splined once, however many wheels touch it and however many runs are started.
 
+use crate::checks::geometry_error;
 use crate::error::ContactError;
-use crate::spec::{ContactSection, geometry_error};
+use crate::section::ContactSection;
 use roverdyn_geometry::shapes::EnvironmentSurface;
 use roverdyn_spatial::Pose;
 use std::path::Path;

@@ -12,7 +12,6 @@
 //!   ([`tangential_spring::slide_anchor`](roverdyn_terramechanics::models::tangential_spring::slide_anchor)),
 //!   and the released energy is returned.
 
-use crate::wheel_model::WheelModelKind;
 use roverdyn_terramechanics::models::hybrid::HybridModel;
 use roverdyn_terramechanics::models::rigid::RigidModel;
 use roverdyn_terramechanics::models::tangential_spring::{self as spring, Coupling, KelvinVoigt};
@@ -108,18 +107,18 @@ impl InteractionModel {
         self.springs.is_some()
     }
 
-    /// Which registry model this is.
-    pub fn kind(&self) -> WheelModelKind {
-        match self.model {
-            WheelModel::Rigid(_) => WheelModelKind::Rigid,
-            WheelModel::Hybrid(_) => WheelModelKind::Hybrid,
-            WheelModel::WongReece(_) => WheelModelKind::WongReece,
-        }
+    /// Whether the model reloads on earlier passes' ruts (seed C.4): only wong-reece does.
+    pub fn reads_terrain_memory(&self) -> bool {
+        matches!(self.model, WheelModel::WongReece(_))
     }
 
-    /// The scenario name of the model.
-    pub fn kind_name(&self) -> &'static str {
-        self.kind().name()
+    /// The law's name, for messages.
+    pub fn law_name(&self) -> &'static str {
+        match self.model {
+            WheelModel::Rigid(_) => "rigid",
+            WheelModel::Hybrid(_) => "hybrid",
+            WheelModel::WongReece(_) => "wong-reece",
+        }
     }
 
     fn capacity_n(&self, s: &Springs, normal_force_n: f64, input: &ContactInput) -> f64 {

@@ -16,12 +16,16 @@
 //! - [`tracked_coords`]: the contact coordinates as states (kinematics tracking).
 //! - [`wheel_model`]: the one registry of wheel–soil models ([`WheelModelSpec`] and its
 //!   `build`), filled by the scenario section, the CLI's `wheel-test` and the dynamic testbed.
-//! - [`spec`]: the scenario section `[contact]` (raw serde types, validation, building).
+//! - [`section`]: the scenario section `[contact]` as written (raw serde types);
+//! - [`spec`]: its validation and the build into components.
 
+mod checks;
 pub mod contact_frame;
 pub mod environment;
 mod error;
 pub mod interaction;
+pub mod section;
+mod soils;
 pub mod spec;
 pub mod tracked_coords;
 pub mod wheel_contact;
@@ -32,6 +36,7 @@ pub use error::ContactError;
 pub use interaction::InteractionModel;
 
 pub use roverdyn_geometry::contact::TrackingMethod;
-pub use spec::{ContactSection, build_components, build_components_at, build_wheel_contacts};
+pub use section::ContactSection;
+pub use spec::{build_components, build_components_at, build_wheel_contacts};
 pub use wheel_contact::{PairReading, WheelContact};
 pub use wheel_model::{WheelModelKind, WheelModelSpec, WheelParams};

@@ -263,12 +263,12 @@ impl WheelContact {
             .ok_or_else(|| {
                 ContactError::invalid(format!("{name}.{label}"), "no such surface on the wheel")
             })?;
-        if p.interaction.kind_name() != "wong-reece" {
+        if !p.interaction.reads_terrain_memory() {
             return Err(ContactError::invalid(
                 format!("{name}.{label}.terrain_memory"),
                 format!(
                     "multi-pass memory needs the wong-reece model, got {}",
-                    p.interaction.kind_name()
+                    p.interaction.law_name()
                 ),
             ));
         }

@@ -13,10 +13,11 @@ pub mod output;
 pub mod recorder;
 mod run;
 pub mod state;
+mod summary;
 mod system;
 pub mod timings;
 
-pub use output::{OutputError, TimeSeries, write_csv, write_json};
+pub use output::{CsvFile, OutputError, TimeSeries, write_csv, write_json};
 pub use recorder::{
     CsvRecorder, PoseRecorder, Recorder, RunInfo, SampleRow, SeriesRecorder, SummaryRecorder,
 };
@@ -25,9 +26,9 @@ pub use roverdyn_system::{
     check_assembly,
 };
 pub use run::{
-    RunOutcome, RunSettings, RunStatus, SetupError, Simulation, Snapshot, Summary, simulate,
-    simulate_assembly,
+    RunOutcome, RunSettings, SetupError, Simulation, Snapshot, simulate, simulate_assembly,
 };
 pub use state::{AUDIT_STATES, Audit, SimState, StateLayout};
+pub use summary::{RunStatus, Summary};
 pub use system::{AssembledSystem, ComponentEnergy, Stepping};
 pub use timings::{Stage, StageTime, StageTimer};

@@ -14,13 +14,13 @@ use nalgebra::DVector;
 use roverdyn_integrators::{IntegrateError, Integrator, IntegratorSettings};
 use roverdyn_multibody::{self as mb, Model, State, Workspace};
 use roverdyn_system::{Component, ComponentStates, ComponentStatesMut, MechanismView, PortEfforts};
-use serde::Serialize;
 use std::time::{Duration, Instant};
 
 use crate::columns::{column_names, push_joint_values};
 use crate::output::OutputError;
 use crate::recorder::{Recorder, RunInfo, SampleRow, SeriesRecorder};
 use crate::state::{Audit, SimState};
+use crate::summary::{RunStatus, Summary};
 use crate::system::{AssembledSystem, ComponentEnergy, Stepping};
 use crate::timings::{Stage, StageTime, StageTimer};
 use crate::{TimeSeries, check_assembly};
@@ -66,62 +66,6 @@ impl RunSettings {
         self.sample_interval_s = sample_interval_s;
         self
     }
-}
-
-/// How a run ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "status", rename_all = "snake_case")]
-pub enum RunStatus {
-    /// The whole time span was simulated.
-    Completed,
-    /// The run stopped early; the samples up to `t_s` are kept.
-    Diverged {
-        /// Time of the last good state [s].
-        t_s: f64,
-        /// What went wrong.
-        reason: String,
-    },
-}
-
-/// The figures a run reports in `summary.json`.
-#[derive(Debug, Clone, Serialize)]
-pub struct Summary {
-    /// How the run ended.
-    #[serde(flatten)]
-    pub status: RunStatus,
-    /// Integration method.
-    pub integrator: String,
-    /// Accepted steps.
-    pub steps: u64,
-    /// Rejected step attempts (adaptive method only).
-    pub rejected_steps: u64,
-    /// Simulated time [s].
-    pub simulated_time_s: f64,
-    /// Wall-clock time of the loop [s].
-    pub wall_time_s: f64,
-    /// Simulated time per wall-clock time.
-    pub real_time_factor: f64,
-    /// Accepted steps per wall-clock second.
-    pub steps_per_s: f64,
-    /// H(t_end) − H(0) − ∫(P_in − P_diss + P_constraint) dt [J].
-    pub final_energy_residual_j: f64,
-    /// Largest |residual| over the samples [J].
-    pub max_abs_energy_residual_j: f64,
-    /// Energy the loop-drift stabilisation did, ∫ P_constraint dt, at the end [J].
-    pub constraint_work_j: f64,
-    /// Largest loop-closure position error over the samples [m].
-    pub max_loop_violation_m: f64,
-    /// Largest loop-closure orientation error over the samples [rad].
-    pub max_loop_violation_rad: f64,
-    /// Where the energy came from and went: each component's supplied and dissipated energy
-    /// over the run and what it stores at the end.
-    pub components: Vec<ComponentEnergy>,
-    /// Energy the mechanism's own joint and stop damping dissipated [J]: the total dissipation
-    /// less the components' shares.
-    pub mechanism_dissipated_j: f64,
-    /// Wall time per stage, when [`RunSettings::stage_timings`] is on.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub stage_times: Option<Vec<StageTime>>,
 }
 
 /// A run's results: the samples and the summary.

@@ -4,7 +4,8 @@
 use super::terra;
 use crate::error::ContactError;
 use crate::interaction::InteractionModel;
-use crate::spec::{Soils, WheelSpec};
+use crate::section::WheelSpec;
+use crate::soils::Soils;
 use roverdyn_terramechanics::Soil;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 

@@ -1,9 +1,10 @@
 //! `rigid`: Coulomb friction on undeformable ground with Kelvin–Voigt springs.
 
 use super::terra;
+use crate::checks::{non_negative, required};
 use crate::error::ContactError;
 use crate::interaction::InteractionModel;
-use crate::spec::{WheelSpec, non_negative, required};
+use crate::section::WheelSpec;
 use roverdyn_terramechanics::models::tangential_spring::KelvinVoigt;
 
 /// The model-specific scenario keys the rigid model reads.

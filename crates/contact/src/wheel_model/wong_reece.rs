@@ -2,9 +2,11 @@
 //! slip-sinkage and front bulldozing as options.
 
 use super::{WheelParams, terra};
+use crate::checks::{both_or_neither, non_negative};
 use crate::error::ContactError;
 use crate::interaction::InteractionModel;
-use crate::spec::{Soils, WheelSpec, both_or_neither, non_negative};
+use crate::section::WheelSpec;
+use crate::soils::Soils;
 use roverdyn_terramechanics::laws::grousers::Grousers;
 use roverdyn_terramechanics::laws::slip_sinkage::SlipSinkage;
 use roverdyn_terramechanics::models::wong_reece_model::WongReeceModel;
