@@ -4,13 +4,13 @@
 //! the contact coordinates from the state and evaluates their rates (Montana's equations).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::{DVector, Matrix3, Vector3};
+use nalgebra::{DVector, Vector3};
 use roverdyn_contact::{InteractionModel, TrackingMethod, WheelContact};
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::terrain::{Plane, Sinusoid};
 use roverdyn_geometry::wheel::Sphere;
-use roverdyn_multibody::{self as mb, JointKind, JointSpec, Model, ModelBuilder, Workspace};
-use roverdyn_spatial::{Pose, SpatialInertia};
+use roverdyn_multibody::{self as mb, Model, Workspace};
+use roverdyn_spatial::Pose;
 use roverdyn_system::{Component, MechanismView, PortEfforts};
 use roverdyn_system::{ComponentStates, ComponentStatesMut, Footprint, RutMap, TerrainState};
 use roverdyn_terramechanics::SoilDatabase;
@@ -23,21 +23,7 @@ const R: f64 = 0.15;
 const B: f64 = 0.1;
 
 fn ball() -> Model {
-    let mut b = ModelBuilder::new();
-    b.set_gravity(Vector3::new(0.0, 0.0, -9.81));
-    let body = b.add_body(
-        "wheel",
-        SpatialInertia::new(10.0, Vector3::zeros(), Matrix3::from_diagonal_element(0.1)),
-    );
-    b.add_joint(JointSpec::new(
-        "float",
-        JointKind::Free,
-        None,
-        body,
-        Pose::identity(),
-    ))
-    .unwrap();
-    b.build().unwrap()
+    roverdyn_test_support::free_body("wheel", 10.0, [0.1; 3], Vector3::new(0.0, 0.0, -9.81))
 }
 
 fn models() -> Vec<(&'static str, InteractionModel)> {

@@ -398,8 +398,8 @@ impl<'m> Simulation<'m> {
         let t = self.state.t;
         let target = self.progress.next_sample.min(self.t_end);
         let h = self.settings.dt_s.min(target - t);
-        let evaluations_before = self.sys.timer.evaluation_total();
         let start = self.timer.start();
+        let evaluations_before = start.map(|_| self.sys.timer.evaluation_total());
         let step = self.integrator.step(
             &mut Stepping {
                 sys: &mut self.sys,
@@ -411,9 +411,9 @@ impl<'m> Simulation<'m> {
             &mut self.state.x,
             h,
         );
-        if let Some(start) = start {
+        if let (Some(start), Some(before)) = (start, evaluations_before) {
             // The integrator's own share: the step less the rate evaluations inside it.
-            let inside = self.sys.timer.evaluation_total() - evaluations_before;
+            let inside = self.sys.timer.evaluation_total() - before;
             self.timer
                 .add(Stage::Integrate, start.elapsed().saturating_sub(inside));
         }
@@ -421,12 +421,19 @@ impl<'m> Simulation<'m> {
             self.progress.status = Some(status);
             return Ok(());
         }
-        let start = self.timer.start();
-        self.post_kinematics();
-        self.after_step();
-        self.timer.stop(Stage::AfterStep, start);
+        // A bare mechanism has no discrete updates: its kinematics are needed only to record.
+        let has_components = !self.sys.components().is_empty();
+        if has_components {
+            self.post_kinematics();
+            let start = self.timer.start();
+            self.after_step();
+            self.timer.stop(Stage::AfterStep, start);
+        }
         let t = self.state.t;
         if t >= self.progress.next_sample - self.tiny || self.t_end - t <= self.tiny {
+            if !has_components {
+                self.post_kinematics();
+            }
             let s = self.record(recorders)?;
             self.runaway_check(&s);
             self.progress.next_sample += self.settings.sample_interval_s;
@@ -492,7 +499,6 @@ impl<'m> Simulation<'m> {
     /// booked as dissipated, in the assembly's audit and in the component's ledger.
     fn after_step(&mut self) {
         let model = self.sys.model();
-        let layout = self.sys.layout().clone();
         let SimState {
             t,
             q,
@@ -508,7 +514,8 @@ impl<'m> Simulation<'m> {
             ws: &self.post.ws,
         };
         let mut released = 0.0;
-        for (k, c) in self.sys.components_mut().iter_mut().enumerate() {
+        let (layout, components) = self.sys.layout_and_components_mut();
+        for (k, c) in components.iter_mut().enumerate() {
             let states = ComponentStatesMut {
                 continuous: &mut x.as_mut_slice()[layout.component(k)],
                 discrete: &mut discrete[layout.discrete(k)],
@@ -550,7 +557,6 @@ impl<'m> Simulation<'m> {
     /// signals and audit values go to the post-step buffers.
     fn measure(&mut self) -> Sample {
         let model = self.sys.model();
-        let layout = self.sys.layout().clone();
         let post = &mut self.post;
         let energy = mb::hamiltonian_after_kinematics(model, &self.state.q, &post.ws);
         let drift = mb::constraint_violation_after_kinematics(model, &post.v, &mut post.ws);
@@ -565,7 +571,8 @@ impl<'m> Simulation<'m> {
             ws: &post.ws,
         };
         let x = &self.state.x;
-        for (k, c) in self.sys.components_mut().iter_mut().enumerate() {
+        let (layout, components) = self.sys.layout_and_components_mut();
+        for (k, c) in components.iter_mut().enumerate() {
             let states = ComponentStates {
                 continuous: &x.as_slice()[layout.component(k)],
                 discrete: &self.state.discrete[layout.discrete(k)],
@@ -669,7 +676,7 @@ impl<'m> Simulation<'m> {
     fn component_energies(&mut self) -> Vec<ComponentEnergy> {
         self.post_kinematics();
         let model = self.sys.model();
-        let layout = self.sys.layout().clone();
+        let layout = self.sys.layout();
         let view = MechanismView {
             t: self.state.t,
             model,

@@ -77,9 +77,11 @@ impl<'m> AssembledSystem<'m> {
         &self.components
     }
 
-    /// The components, writable (the after-step and record stages).
-    pub(crate) fn components_mut(&mut self) -> &mut [Box<dyn Component + 'm>] {
-        &mut self.components
+    /// The layout and the components, writable (the after-step and record stages).
+    pub(crate) fn layout_and_components_mut(
+        &mut self,
+    ) -> (&StateLayout, &mut [Box<dyn Component + 'm>]) {
+        (&self.layout, &mut self.components)
     }
 
     /// The rate-evaluation workspace, for a snapshot of its pivot order.
