@@ -17,6 +17,7 @@ mod component;
 mod error;
 mod probe;
 mod section;
+mod servo;
 
 pub use actuators::{
     AngleSchedule, DriveSpec, GearboxParamsSpec, GearboxSpec, MotorParamsSpec, MotorSpec,
@@ -29,3 +30,4 @@ pub use section::{
     BondSpec, ConnectSpec, DrivetrainSpec, OutputSpec, build_component, load_drivetrain_file,
     parse_drivetrain,
 };
+pub use servo::{JointServo, ServoSchedule, ServoSpec, build_servos, servo_effort};

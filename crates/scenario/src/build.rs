@@ -111,7 +111,7 @@ impl ScenarioSpec {
     }
 
     /// Fresh components for one run of `model` in the built contact `environment`: the wheel
-    /// contacts and the drivetrain, if any. Each run needs its own, because components carry
+    /// contacts, the drivetrain and the servos, if any. Each run needs its own, because components carry
     /// mutable state (warm starts, spring anchors); the environment they touch is shared. Wheels
     /// that track their contact by the contact equations start from the closest pairs at
     /// configuration `q0`.
@@ -129,6 +129,13 @@ impl ScenarioSpec {
                 .map_err(|e| self.error(e.path, e.reason))?;
             components.push(Box::new(c));
         }
+        let servos = roverdyn_drivetrain::build_servos(&self.servos, model)
+            .map_err(|e| self.error(e.path, e.reason))?;
+        components.extend(
+            servos
+                .into_iter()
+                .map(|s| Box::new(s) as Box<dyn Component>),
+        );
         Ok(components)
     }
 

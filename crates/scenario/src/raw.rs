@@ -32,6 +32,9 @@ pub struct RawScenario {
     /// A bond-graph drivetrain driving joints through 1-D ports (`roverdyn_drivetrain`'s section
     /// format: elements, blocks, bonds, `connect` port→joint, outputs).
     pub drivetrain: Option<roverdyn_drivetrain::DrivetrainSpec>,
+    /// Plain joint velocity servos (`roverdyn_drivetrain::ServoSpec`).
+    #[serde(default)]
+    pub servos: Vec<roverdyn_drivetrain::ServoSpec>,
     /// Wheel–terrain and wheel–obstacle contacts (`roverdyn_contact`'s section format:
     /// `terrain`, `wheels`, `obstacles`, `soils`).
     #[serde(default)]

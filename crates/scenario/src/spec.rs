@@ -28,6 +28,8 @@ pub struct ScenarioSpec {
     pub settings: SimSettings,
     /// The `[drivetrain]` section, checked against the model when it is built.
     pub drivetrain: Option<roverdyn_drivetrain::DrivetrainSpec>,
+    /// The `[[servos]]`, checked against the model when it is built.
+    pub servos: Vec<roverdyn_drivetrain::ServoSpec>,
     /// The `[contact]` section (terrain, wheels, obstacles, soils), checked against the model
     /// when it is built.
     pub contact: roverdyn_contact::ContactSection,

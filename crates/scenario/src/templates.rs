@@ -31,7 +31,7 @@ const TEMPLATES: &str = "templates";
 
 /// The kinds of template, `[templates.KIND.NAME]`, and the array of tables each one serves.
 /// Adding a kind is one row: expansion does not depend on what the entries mean.
-const KINDS: [(&str, &[&str]); 7] = [
+const KINDS: [(&str, &[&str]); 8] = [
     ("body", &["bodies"]),
     ("joint", &["joints"]),
     ("loop", &["loops"]),
@@ -39,6 +39,7 @@ const KINDS: [(&str, &[&str]); 7] = [
     ("obstacle", &["contact", "obstacles"]),
     ("drive", &["drivetrain", "drive"]),
     ("steer", &["drivetrain", "steer"]),
+    ("servo", &["servos"]),
 ];
 
 type Key<'i> = Spanned<Cow<'i, str>>;

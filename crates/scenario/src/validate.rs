@@ -67,6 +67,7 @@ pub(crate) fn validate(file: &Path, raw: RawScenario) -> Result<ScenarioSpec> {
         loops,
         settings,
         drivetrain: raw.drivetrain,
+        servos: raw.servos,
         contact: raw.contact,
         inherited: crate::Inherited::default(),
     })
