@@ -166,6 +166,8 @@ pub struct Simulation<'m> {
     tiny: f64,
     timer: StageTimer,
     wall: Duration,
+    /// Whether this simulation has begun its recorders (on its first `run` or `run_until`).
+    recorders_begun: bool,
 }
 
 fn validate(settings: &RunSettings, model: &Model, initial: &State) -> Result<(), SetupError> {
@@ -287,6 +289,7 @@ impl<'m> Simulation<'m> {
             tiny: 64.0 * f64::EPSILON * t_end.abs().max(settings.dt_s),
             timer: StageTimer::new(settings.stage_timings),
             wall: Duration::ZERO,
+            recorders_begun: false,
             settings: settings.clone(),
             sys,
         })
@@ -347,8 +350,9 @@ impl<'m> Simulation<'m> {
     }
 
     /// Runs until the end or until the time reaches `t_stop` (at a step boundary at or after
-    /// it), handing samples to `recorders`; a later call goes on from there. Recorders are
-    /// begun at the first sample and not finished (see [`Simulation::run`]).
+    /// it), handing samples to `recorders`; a later call goes on from there. The recorders of
+    /// this simulation's first call are begun then (a run resumed from a snapshot begins them
+    /// too, and records from the snapshot on); none are finished (see [`Simulation::run`]).
     pub fn run_until(
         &mut self,
         t_stop: f64,
@@ -367,7 +371,7 @@ impl<'m> Simulation<'m> {
         recorders: &mut [&mut dyn Recorder],
         progress: &mut dyn FnMut(f64),
     ) -> Result<(), OutputError> {
-        if self.progress.first.is_none() {
+        if !self.recorders_begun {
             let info = RunInfo {
                 model: self.sys.model(),
                 columns: &self.columns,
@@ -375,6 +379,9 @@ impl<'m> Simulation<'m> {
             for r in recorders.iter_mut() {
                 r.begin(&info)?;
             }
+            self.recorders_begun = true;
+        }
+        if self.progress.first.is_none() {
             self.post_kinematics();
             let first = self.record(recorders)?;
             self.progress.first = Some(first);

@@ -3,7 +3,7 @@
 //! run can move to another thread.
 
 use roverdyn_scenario::{Scenario, parse_spec};
-use roverdyn_sim::{Recorder, RunSettings, SeriesRecorder, Simulation, TimeSeries};
+use roverdyn_sim::{RunSettings, SeriesRecorder, Simulation, TimeSeries};
 use std::path::Path;
 
 fn example(name: &str, edit: impl Fn(String) -> String) -> Scenario {
@@ -59,12 +59,6 @@ fn resumed(s: &Scenario, duration_s: f64, t_mid: f64) -> TimeSeries {
     .unwrap();
     second.restore(&snapshot);
     let mut series = SeriesRecorder::default();
-    series
-        .begin(&roverdyn_sim::RunInfo {
-            model: &s.model,
-            columns: second.columns(),
-        })
-        .unwrap();
     second.run(&mut [&mut series], &mut |_| {}).unwrap();
     series.into_series()
 }
