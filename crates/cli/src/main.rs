@@ -29,6 +29,8 @@ enum Command {
     Graph(cmd::graph::Args),
     /// Measure steps per second and real-time factor of scenarios (build with --release).
     Bench(cmd::bench::Args),
+    /// Write DIR/viewer.html: a run's 3D animation and plots as one offline page.
+    View(cmd::view::Args),
     /// Single-wheel testbed: drawbar pull, torque and sinkage against slip.
     WheelTest(Box<cmd::wheel_test::Args>),
 }
@@ -58,6 +60,7 @@ fn main() -> ExitCode {
         Command::Graph(args) => cmd::graph::run(args),
         Command::WheelTest(args) => cmd::wheel_test::run(*args),
         Command::Bench(args) => cmd::bench::run(args),
+        Command::View(args) => cmd::view::run(args),
     };
     match result {
         Ok(code) => code,

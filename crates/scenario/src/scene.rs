@@ -1,17 +1,18 @@
 //! The scene of a scenario: the geometry a viewer draws the bodies, wheels, terrain and
 //! obstacles with, written beside the poses of a run (`scene.json`). Everything is in the units
 //! of the scenario file's keys (metres, degrees for orientations as written) and in the frames
-//! the file names: wheel centres and axles in their body's frame, obstacles in the world.
+//! the file names: wheel centres and axles in their body's frame, obstacles in the world. A
+//! viewer reads it back with serde.
 
 use crate::spec::ScenarioSpec;
 use roverdyn_geometry::spec::{ObstacleShapeSpec, TerrainSpec, WheelShapeSpec};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Version of the scene format.
 pub const SCENE_FORMAT_VERSION: u32 = 1;
 
 /// What a viewer needs besides the poses.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Scene {
     /// [`SCENE_FORMAT_VERSION`].
     pub version: u32,
@@ -29,7 +30,7 @@ pub struct Scene {
 }
 
 /// A body.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SceneBody {
     /// Its name.
     pub name: String,
@@ -40,7 +41,7 @@ pub struct SceneBody {
 }
 
 /// A wheel.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SceneWheel {
     /// The body carrying it.
     pub body: String,
@@ -57,7 +58,7 @@ pub struct SceneWheel {
 }
 
 /// A fixed obstacle.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SceneObstacle {
     /// Its label, if named.
     pub name: Option<String>,

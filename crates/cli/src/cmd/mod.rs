@@ -4,6 +4,7 @@ pub mod bench;
 pub mod check;
 pub mod graph;
 pub mod run;
+pub mod view;
 pub mod wheel_test;
 
 use roverdyn_scenario::Scenario;

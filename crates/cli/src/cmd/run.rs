@@ -1,5 +1,6 @@
 //! `roverdyn run [SCENARIO] --out DIR`: simulate and write `timeseries.csv`, `summary.json`,
-//! and the body poses with their scene (`poses.csv`, `scene.json`).
+//! and the body poses with their scene (`poses.csv`, `scene.json`); `--viewer` adds
+//! `viewer.html`.
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -7,7 +8,7 @@ use roverdyn_scenario::Scenario;
 use roverdyn_sim::{
     CsvRecorder, PoseRecorder, Recorder, RunStatus, Simulation, Summary, SummaryRecorder,
 };
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -26,6 +27,9 @@ pub struct Args {
     /// Print the wall time spent in each stage of the step.
     #[arg(long)]
     timings: bool,
+    /// Also write `viewer.html` (as `roverdyn view` does), also after a divergence.
+    #[arg(long)]
+    viewer: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -77,6 +81,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     if !args.quiet {
         print_ledger(&s);
+    }
+    if args.viewer {
+        let scenario_dir = args
+            .scenario
+            .as_deref()
+            .and_then(|p| p.parent())
+            .unwrap_or(Path::new("."));
+        super::view::write_page(&args.out, scenario_dir)?;
     }
     match &s.status {
         RunStatus::Completed => Ok(ExitCode::SUCCESS),

@@ -1,0 +1,193 @@
+"use strict";
+// The page: reads the embedded run, draws the frame at the playback time, and wires the
+// controls. Its status goes to the #status element and to the console as "viewer-status: …"
+// (the headless test reads it).
+const COLORS = {
+  chassis: [1.0, 0.55, 0.1], wheel: [0.85, 0.45, 0.12], spoke: [0.4, 0.2, 0.06],
+  terrain: [0.52, 0.58, 0.66], obstacle: [0.55, 0.5, 0.48],
+  contact: [0.1, 0.9, 0.9], force: [0.9, 0.2, 0.9], track: [0.2, 0.8, 1.0],
+};
+const FOV_RAD = Math.PI / 4;
+
+function setStatus(text) {
+  document.getElementById("status").textContent = text;
+  console.log("viewer-status: " + text);
+}
+
+function showMessage(text) {
+  const m = document.getElementById("message");
+  m.textContent = text;
+  m.hidden = false;
+}
+
+function fail(text) {
+  showMessage(text);
+  setStatus("error: " + text);
+}
+
+window.addEventListener("error", e => fail(`script error: ${e.message}`));
+
+class Viewer {
+  constructor(data) {
+    this.data = data;
+    this.times = data.times_s;
+    this.t = this.times[0];
+    this.playing = false;
+    this.speed = 1;
+    this.el = id => document.getElementById(id);
+    this.camera = this.defaultCamera();
+    this.maxNormalForce = this.contactForceMax();
+    this.gl = this.el("gl").getContext("webgl2", { antialias: true, preserveDrawingBuffer: true });
+    if (this.gl) this.setUpScene();
+    else showMessage("WebGL2 is not available in this browser, so the 3D view cannot be drawn; " +
+      "the time-series plot below still works.");
+  }
+
+  // Frames the bodies' whole path: looking at its centre from the south-west, above.
+  defaultCamera() {
+    const [lo, hi] = this.data.bounds_m;
+    const centre = Vec3.scale(Vec3.add(lo, hi), 0.5);
+    const radius = 0.5 * Vec3.norm(Vec3.sub(hi, lo)) + 0.5;
+    return { target: centre, distance: 1.2 * radius / Math.sin(FOV_RAD / 2),
+      azimuth: -Math.PI / 2.6, elevation: 0.45, follow: false };
+  }
+
+  contactForceMax() {
+    let m = 0;
+    for (const c of this.data.contacts) for (const f of this.data.series[c.normal_force]) if (f > m) m = f;
+    return m;
+  }
+
+  setUpScene() {
+    const r = new Renderer(this.gl), d = this.data;
+    this.renderer = r;
+    this.meshes = { cylinder: r.upload(Meshes.cylinder(32)), cube: r.upload(Meshes.cube()),
+      sphere: r.upload(Meshes.sphere(8, 16)) };
+    this.terrain = d.terrain ? r.upload(Meshes.terrain(d.terrain)) : null;
+    this.obstacles = d.obstacles.map(o => r.upload(Meshes.fromRust(o)));
+    this.tracks = d.contacts.map(c => this.trackSegments(c));
+  }
+
+  // A pair's contact points as line segments between consecutive frames both in contact.
+  trackSegments(c) {
+    const s = this.data.series, pts = [], ends = [];
+    const at = f => [s[c.point[0]][f], s[c.point[1]][f], s[c.point[2]][f]];
+    const on = f => s[c.normal_force][f] > 0 && at(f).every(v => v !== null);
+    for (let f = 1; f < this.times.length; f++) {
+      if (on(f - 1) && on(f)) { pts.push(...at(f - 1), ...at(f)); ends.push(f); }
+    }
+    return { points: new Float32Array(pts), ends };
+  }
+
+  frameAt(t) {
+    let lo = 0, hi = this.times.length - 1;
+    while (lo < hi) {
+      const mid = (lo + hi + 1) >> 1;
+      if (this.times[mid] <= t) lo = mid; else hi = mid - 1;
+    }
+    return lo;
+  }
+
+  pose(body, f) {
+    return body.poses.slice(7 * f, 7 * f + 7);
+  }
+
+  // The mean of the body origins: what "follow the rover" keeps in view.
+  roverCentre(f) {
+    const b = this.data.bodies;
+    if (b.length === 0) return this.camera.target;
+    const sum = b.reduce((acc, body) => Vec3.add(acc, this.pose(body, f).slice(0, 3)), [0, 0, 0]);
+    return Vec3.scale(sum, 1 / b.length);
+  }
+
+  viewProjection(f, width, height) {
+    const c = this.camera, target = c.follow ? this.roverCentre(f) : c.target;
+    const dir = [Math.cos(c.elevation) * Math.cos(c.azimuth), Math.cos(c.elevation) * Math.sin(c.azimuth),
+      Math.sin(c.elevation)];
+    const eye = Vec3.add(target, Vec3.scale(dir, c.distance));
+    const proj = Mat4.perspective(FOV_RAD, width / height, 0.01 * c.distance, 200 * c.distance);
+    return Mat4.multiply(proj, Mat4.lookAt(eye, target, [0, 0, 1]));
+  }
+
+  drawBodies(f) {
+    const r = this.renderer, m = this.meshes;
+    for (const body of this.data.bodies) {
+      const x_wb = Mat4.fromPose(this.pose(body, f));
+      if (body.wheels.length === 0) {
+        const s = body.box_side_m;
+        r.draw(m.cube, Mat4.multiply(x_wb, Mat4.multiply(Mat4.translation(body.com_m), Mat4.scale(s, s, s))), COLORS.chassis);
+      }
+      for (const w of body.wheels) {
+        const x_bw = Mat4.multiply(Mat4.translation(w.center_m), Mat4.rigid(Rot.zTo(w.axle), [0, 0, 0]));
+        const x_ww = Mat4.multiply(x_wb, x_bw);
+        r.draw(m.cylinder, Mat4.multiply(x_ww, Mat4.scale(w.radius_m, w.radius_m, w.width_m)), COLORS.wheel);
+        // A bar across the rim shows the wheel turning.
+        r.draw(m.cube, Mat4.multiply(x_ww, Mat4.scale(1.9 * w.radius_m, 0.18 * w.radius_m, 1.04 * w.width_m)), COLORS.spoke);
+      }
+    }
+  }
+
+  drawContacts(f) {
+    const s = this.data.series, r = this.renderer, size = 0.02 * this.camera.distance;
+    const arrowPerN = this.maxNormalForce > 0 ? 0.15 * this.camera.distance / this.maxNormalForce : 0;
+    for (const c of this.data.contacts) {
+      const fn = s[c.normal_force][f], p = c.point.map(k => s[k][f]);
+      if (!(fn > 0) || p.some(v => v === null)) continue;
+      r.draw(this.meshes.sphere, Mat4.multiply(Mat4.translation(p), Mat4.scale(size, size, size)), COLORS.contact);
+      // The force on the wheel is the opposite of the environment's.
+      const dir = c.env_force ? Vec3.normalize(c.env_force.map(k => -(s[k][f] || 0))) : [0, 0, 1];
+      const length = fn * arrowPerN, mid = Vec3.add(p, Vec3.scale(dir, 0.5 * length));
+      const shaft = Mat4.multiply(Mat4.rigid(Rot.zTo(dir), mid), Mat4.scale(0.3 * size, 0.3 * size, length));
+      r.draw(this.meshes.cylinder, shaft, COLORS.force);
+      const tip = Mat4.multiply(Mat4.translation(Vec3.add(p, Vec3.scale(dir, length))), Mat4.scale(size, size, size));
+      r.draw(this.meshes.cube, tip, COLORS.force);
+    }
+  }
+
+  drawTracks(f) {
+    for (const track of this.tracks) {
+      let n = 0;
+      while (n < track.ends.length && track.ends[n] <= f) n++;
+      this.renderer.lines(track.points.subarray(0, 6 * n), COLORS.track);
+    }
+  }
+
+  render() {
+    const f = this.frameAt(this.t);
+    if (this.gl) this.render3d(f);
+    const col = +this.el("signal").value;
+    drawPlot(this.el("plot"), this.times, this.data.series[col], this.data.columns[col], this.t);
+    this.el("time").value = f;
+    this.el("clock").textContent = `t = ${this.t.toFixed(3)} s / ${this.times[this.times.length - 1].toFixed(3)} s`;
+    return f;
+  }
+
+  render3d(f) {
+    const canvas = this.el("gl"), dpr = window.devicePixelRatio || 1;
+    canvas.width = Math.max(1, Math.round(canvas.clientWidth * dpr));
+    canvas.height = Math.max(1, Math.round(canvas.clientHeight * dpr));
+    this.renderer.begin(canvas.width, canvas.height, this.viewProjection(f, canvas.width, canvas.height));
+    if (this.terrain) this.renderer.draw(this.terrain, Mat4.identity(), COLORS.terrain, 1.0);
+    for (const o of this.obstacles) this.renderer.draw(o, Mat4.identity(), COLORS.obstacle);
+    this.drawBodies(f);
+    if (this.el("contacts").checked) this.drawContacts(f);
+    if (this.el("tracks").checked) this.drawTracks(f);
+  }
+
+  // Advances the playback by the wall time since the last animation frame, looping at the end.
+  tick(nowMs) {
+    if (this.playing && this.lastMs !== undefined) {
+      const end = this.times[this.times.length - 1];
+      this.t += this.speed * (nowMs - this.lastMs) / 1000;
+      if (this.t > end) this.t = this.times[0];
+    }
+    this.lastMs = nowMs;
+    this.render();
+    requestAnimationFrame(ms => this.tick(ms));
+  }
+
+  setPlaying(on) {
+    this.playing = on;
+    this.el("play").textContent = on ? "Pause" : "Play";
+  }
+}

@@ -1,0 +1,51 @@
+//! roverdyn-viewer: a run's poses, scene and time series as one self-contained HTML page with
+//! a small WebGL2 renderer of our own (`viewer.html`, opened offline, nothing fetched).
+//!
+//! Steps: read and check the run folder (`run_files`), keep at most a few thousand frames
+//! (`decimate`), evaluate the terrain on a grid and sample obstacle meshes with the geometry
+//! crate (`terrain_grid`, `obstacle_mesh`), find the contact columns (`contacts`), gather the
+//! page's data (`page_data`) and inline it with the assets (`page`).
+
+pub mod contacts;
+pub mod decimate;
+mod error;
+pub mod obstacle_mesh;
+pub mod page;
+pub mod page_data;
+pub mod run_files;
+pub mod terrain_grid;
+
+pub use error::ViewerError;
+
+use std::path::{Path, PathBuf};
+
+/// What [`write_viewer`] wrote.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ViewerReport {
+    /// The page.
+    pub path: PathBuf,
+    /// Its size [bytes].
+    pub bytes: usize,
+    /// Samples in the run.
+    pub samples: usize,
+    /// Frames kept in the page.
+    pub frames: usize,
+}
+
+/// Reads the run in `run_dir` (`poses.csv`, `scene.json`, `timeseries.csv`) and writes
+/// `run_dir/viewer.html`; a DEM terrain's path is resolved against `scenario_dir`.
+pub fn write_viewer(run_dir: &Path, scenario_dir: &Path) -> Result<ViewerReport, ViewerError> {
+    let run = run_files::read_run(run_dir)?;
+    let scene_path = run_dir.join("scene.json");
+    let data = page_data::page_data(&run, scenario_dir, &scene_path)?;
+    let html =
+        page::render_page(&data).map_err(|e| ViewerError::input(&scene_path, e.to_string()))?;
+    let path = run_dir.join("viewer.html");
+    roverdyn_io::write_atomic(&path, |w| w.write_all(html.as_bytes()))?;
+    Ok(ViewerReport {
+        path,
+        bytes: html.len(),
+        samples: data.samples,
+        frames: data.times_s.len(),
+    })
+}

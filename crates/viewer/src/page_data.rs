@@ -1,0 +1,187 @@
+//! The data a page embeds: the kept frames' poses and signals, the bodies and wheels to draw,
+//! the terrain grid, the obstacle meshes and the contact columns, all as one JSON value. Numbers
+//! are stored as `f32` (ample for drawing, half the text); non-finite signals become `null`.
+
+use crate::ViewerError;
+use crate::contacts::{ContactColumns, contact_columns};
+use crate::decimate::{MAX_FRAMES, kept_samples};
+use crate::obstacle_mesh::{Mesh, obstacle_mesh};
+use crate::run_files::RunFiles;
+use crate::terrain_grid::{TerrainGrid, terrain_grid};
+use serde::Serialize;
+use std::path::Path;
+
+/// Density a body without wheels is drawn at, as a cube of its mass [kg/m³] (water).
+const BOX_DENSITY_KG_PER_M3: f64 = 1000.0;
+/// Smallest and largest drawn cube side [m], so that massless links stay visible and heavy
+/// bases do not hide the mechanism.
+const BOX_SIDE_RANGE_M: [f64; 2] = [0.05, 0.5];
+
+/// Least ground drawn around the bodies' path [m].
+const TERRAIN_MARGIN_M: f64 = 3.0;
+
+/// Everything the page draws.
+#[derive(Debug, Clone, Serialize)]
+pub struct PageData {
+    /// The scenario's name.
+    pub name: Option<String>,
+    /// Samples in the run.
+    pub samples: usize,
+    /// Time of each kept frame [s].
+    pub times_s: Vec<f32>,
+    /// The bodies, in `poses.csv` order.
+    pub bodies: Vec<PageBody>,
+    /// Terrain heights, if the scene has a terrain.
+    pub terrain: Option<TerrainGrid>,
+    /// Obstacle meshes in the world.
+    pub obstacles: Vec<Mesh>,
+    /// Time-series column names, `t` first.
+    pub columns: Vec<String>,
+    /// Per column, its value in each kept frame (`null`: not finite).
+    pub series: Vec<Vec<f32>>,
+    /// Contact pairs as columns of `series`.
+    pub contacts: Vec<ContactColumns>,
+    /// Bounding box of the body origins over the run, `[min, max]` [m].
+    pub bounds_m: [[f32; 3]; 2],
+}
+
+/// A body and what to draw it as.
+#[derive(Debug, Clone, Serialize)]
+pub struct PageBody {
+    /// Its name.
+    pub name: String,
+    /// Its wheels (drawn as cylinders); a body without wheels is drawn as a cube.
+    pub wheels: Vec<PageWheel>,
+    /// Side of the cube drawn at its centre of mass when it has no wheels [m].
+    pub box_side_m: f32,
+    /// Centre of mass in the body frame [m].
+    pub com_m: [f32; 3],
+    /// `X_WB` per kept frame, `[px, py, pz, qw, qx, qy, qz]` flattened.
+    pub poses: Vec<f32>,
+}
+
+/// A wheel in its body's frame.
+#[derive(Debug, Clone, Serialize)]
+pub struct PageWheel {
+    /// Radius [m].
+    pub radius_m: f32,
+    /// Width [m].
+    pub width_m: f32,
+    /// Centre [m].
+    pub center_m: [f32; 3],
+    /// Axle direction.
+    pub axle: [f32; 3],
+}
+
+/// The page data of `run`; `base_dir` resolves a DEM path, `scene_path` names the scene in
+/// errors.
+pub fn page_data(
+    run: &RunFiles,
+    base_dir: &Path,
+    scene_path: &Path,
+) -> Result<PageData, ViewerError> {
+    let kept = kept_samples(run.times_s.len(), MAX_FRAMES);
+    let bounds = body_bounds(run);
+    let terrain = match &run.scene.terrain {
+        Some(spec) => Some(terrain_grid(
+            spec,
+            base_dir,
+            terrain_extent(&bounds),
+            scene_path,
+        )?),
+        None => None,
+    };
+    let obstacles = run
+        .scene
+        .obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| obstacle_mesh(o, i, scene_path))
+        .collect::<Result<_, _>>()?;
+    let series = (0..run.series.columns.len())
+        .map(|c| kept.iter().map(|&k| run.series.rows[k][c] as f32).collect())
+        .collect();
+    Ok(PageData {
+        name: run.scene.name.clone(),
+        samples: run.times_s.len(),
+        times_s: kept.iter().map(|&k| run.times_s[k] as f32).collect(),
+        bodies: page_bodies(run, &kept, scene_path)?,
+        terrain,
+        obstacles,
+        columns: run.series.columns.clone(),
+        series,
+        contacts: contact_columns(&run.series.columns),
+        bounds_m: bounds.map(|b| b.map(|v| v as f32)),
+    })
+}
+
+fn page_bodies(
+    run: &RunFiles,
+    kept: &[usize],
+    scene_path: &Path,
+) -> Result<Vec<PageBody>, ViewerError> {
+    if let Some(w) = run
+        .scene
+        .wheels
+        .iter()
+        .find(|w| !run.body_names.contains(&w.body))
+    {
+        return Err(ViewerError::input(
+            scene_path,
+            format!("wheel on body `{}`, which poses.csv does not have", w.body),
+        ));
+    }
+    let bodies = run.body_names.iter().enumerate().map(|(b, name)| {
+        let scene_body = run.scene.bodies.iter().find(|s| s.name == *name);
+        let mass_kg = scene_body.map_or(0.0, |s| s.mass_kg);
+        let side = (mass_kg / BOX_DENSITY_KG_PER_M3).cbrt();
+        PageBody {
+            name: name.clone(),
+            wheels: run
+                .scene
+                .wheels
+                .iter()
+                .filter(|w| w.body == *name)
+                .map(|w| PageWheel {
+                    radius_m: w.radius_m as f32,
+                    width_m: w.width_m as f32,
+                    center_m: w.center_m.map(|v| v as f32),
+                    axle: w.axle.map(|v| v as f32),
+                })
+                .collect(),
+            box_side_m: side.clamp(BOX_SIDE_RANGE_M[0], BOX_SIDE_RANGE_M[1]) as f32,
+            com_m: scene_body.map_or([0.0; 3], |s| s.com_m.map(|v| v as f32)),
+            poses: kept
+                .iter()
+                .flat_map(|&k| run.poses[k][b].map(|v| v as f32))
+                .collect(),
+        }
+    });
+    Ok(bodies.collect())
+}
+
+/// `[min, max]` of every body origin over all samples.
+fn body_bounds(run: &RunFiles) -> [[f64; 3]; 2] {
+    let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
+    for x in run.poses.iter().flatten() {
+        for k in 0..3 {
+            b[0][k] = b[0][k].min(x[k]);
+            b[1][k] = b[1][k].max(x[k]);
+        }
+    }
+    if run.body_names.is_empty() {
+        b = [[-1.0; 3], [1.0; 3]];
+    }
+    b
+}
+
+/// The terrain's (x, y) extent: the bodies' box with a margin of half its size, at least
+/// [`TERRAIN_MARGIN_M`], so the ground reaches past the rover towards the horizon.
+fn terrain_extent(bounds: &[[f64; 3]; 2]) -> [[f64; 2]; 2] {
+    let size = (bounds[1][0] - bounds[0][0]).max(bounds[1][1] - bounds[0][1]);
+    let margin = (0.5 * size).max(TERRAIN_MARGIN_M);
+    [
+        [bounds[0][0] - margin, bounds[1][0] + margin],
+        [bounds[0][1] - margin, bounds[1][1] + margin],
+    ]
+}
