@@ -62,7 +62,7 @@ class Viewer {
     const r = new Renderer(this.gl), d = this.data;
     this.renderer = r;
     this.meshes = { cylinder: r.upload(Meshes.cylinder(32)), cube: r.upload(Meshes.cube()),
-      sphere: r.upload(Meshes.sphere(8, 16)) };
+      sphere: r.upload(Meshes.sphere(16, 32)) };
     this.terrain = d.terrain ? r.upload(Meshes.terrain(d.terrain)) : null;
     this.obstacles = d.obstacles.map(o => r.upload(Meshes.fromRust(o)));
     this.tracks = d.contacts.map(c => this.trackSegments(c));
@@ -120,9 +120,12 @@ class Viewer {
       for (const w of body.wheels) {
         const x_bw = Mat4.multiply(Mat4.translation(w.center_m), Mat4.rigid(Rot.zTo(w.axle), [0, 0, 0]));
         const x_ww = Mat4.multiply(x_wb, x_bw);
-        r.draw(m.cylinder, Mat4.multiply(x_ww, Mat4.scale(w.radius_m, w.radius_m, w.width_m)), COLORS.wheel);
-        // A bar across the rim shows the wheel turning.
-        r.draw(m.cube, Mat4.multiply(x_ww, Mat4.scale(1.9 * w.radius_m, 0.18 * w.radius_m, 1.04 * w.width_m)), COLORS.spoke);
+        const shape = w.ellipsoid ? m.sphere : m.cylinder, axial = w.ellipsoid ? 0.5 * w.width_m : w.width_m;
+        r.draw(shape, Mat4.multiply(x_ww, Mat4.scale(w.radius_m, w.radius_m, axial)), COLORS.wheel);
+        // A bar across the wheel shows it turning.
+        const bar = w.ellipsoid ? [1.04 * w.radius_m, 0.18 * w.radius_m, 0.5 * w.width_m] :
+          [0.95 * w.radius_m, 0.18 * w.radius_m, 1.04 * w.width_m];
+        r.draw(m.cube, Mat4.multiply(x_ww, Mat4.scale(2 * bar[0], bar[1], bar[2])), COLORS.spoke);
       }
     }
   }

@@ -8,6 +8,8 @@ use crate::decimate::{MAX_FRAMES, kept_samples};
 use crate::obstacle_mesh::{Mesh, obstacle_mesh};
 use crate::run_files::RunFiles;
 use crate::terrain_grid::{TerrainGrid, terrain_grid};
+use roverdyn_geometry::spec::WheelShapeSpec;
+use roverdyn_scenario::scene::SceneWheel;
 use serde::Serialize;
 use std::path::Path;
 
@@ -63,9 +65,11 @@ pub struct PageBody {
 /// A wheel in its body's frame.
 #[derive(Debug, Clone, Serialize)]
 pub struct PageWheel {
+    /// Drawn as an ellipsoid (a sphere or spheroid wheel) rather than a cylinder.
+    pub ellipsoid: bool,
     /// Radius [m].
     pub radius_m: f32,
-    /// Width [m].
+    /// Extent along the axle [m]: the rim width, or the ellipsoid's axial diameter.
     pub width_m: f32,
     /// Centre [m].
     pub center_m: [f32; 3],
@@ -142,12 +146,7 @@ fn page_bodies(
                 .wheels
                 .iter()
                 .filter(|w| w.body == *name)
-                .map(|w| PageWheel {
-                    radius_m: w.radius_m as f32,
-                    width_m: w.width_m as f32,
-                    center_m: w.center_m.map(|v| v as f32),
-                    axle: w.axle.map(|v| v as f32),
-                })
+                .map(page_wheel)
                 .collect(),
             box_side_m: side.clamp(BOX_SIDE_RANGE_M[0], BOX_SIDE_RANGE_M[1]) as f32,
             com_m: scene_body.map_or([0.0; 3], |s| s.com_m.map(|v| v as f32)),
@@ -158,6 +157,29 @@ fn page_bodies(
         }
     });
     Ok(bodies.collect())
+}
+
+/// The wheel as drawn: its surface's own size where the scene gives a shape (no shape is a
+/// sphere of the rim radius).
+fn page_wheel(w: &SceneWheel) -> PageWheel {
+    let (ellipsoid, radius_m, width_m) = match &w.shape {
+        None => (true, w.radius_m, 2.0 * w.radius_m),
+        Some(WheelShapeSpec::Sphere { radius_m }) => (true, *radius_m, 2.0 * radius_m),
+        Some(WheelShapeSpec::Spheroid {
+            radius_m,
+            half_width_m,
+        }) => (true, *radius_m, 2.0 * half_width_m),
+        Some(WheelShapeSpec::RoundedCylinder {
+            radius_m, width_m, ..
+        }) => (false, *radius_m, *width_m),
+    };
+    PageWheel {
+        ellipsoid,
+        radius_m: radius_m as f32,
+        width_m: width_m as f32,
+        center_m: w.center_m.map(|v| v as f32),
+        axle: w.axle.map(|v| v as f32),
+    }
 }
 
 /// `[min, max]` of every body origin over all samples.

@@ -1,0 +1,104 @@
+//! The page from a run folder: self-contained, thinned for long runs, and clear errors naming
+//! the file for what cannot be drawn.
+
+mod common;
+
+use common::{temp_dir, write_run};
+use roverdyn_viewer::{ViewerError, write_viewer};
+use std::path::Path;
+
+fn error_of(dir: &Path) -> String {
+    let e: ViewerError = write_viewer(dir, dir).expect_err("must fail");
+    assert!(e.is_input(), "{e}");
+    e.to_string()
+}
+
+#[test]
+fn the_page_is_one_file_that_fetches_nothing() {
+    let dir = temp_dir("selfcontained");
+    // A body name that would close a script element if it were inlined as it is.
+    write_run(&dir, 50, "x</script>y");
+    let report = write_viewer(&dir, &dir).expect("page");
+    let html = std::fs::read_to_string(dir.join("viewer.html")).expect("read");
+    assert_eq!(report.bytes, html.len());
+    assert_eq!((report.samples, report.frames), (50, 50));
+    for banned in ["http://", "https://", "src=", "<link", "import(", "fetch("] {
+        assert!(!html.contains(banned), "the page contains {banned:?}");
+    }
+    // The data element and the script: two closing tags, the body name's is escaped.
+    assert_eq!(html.matches("</script>").count(), 2);
+    assert!(html.contains(r"x<\/script>y"));
+}
+
+#[test]
+fn a_long_run_is_thinned_to_at_most_the_frame_cap_with_both_ends() {
+    let dir = temp_dir("thinned");
+    write_run(&dir, 5001, "chassis");
+    let r = write_viewer(&dir, &dir).expect("page");
+    assert_eq!(r.samples, 5001);
+    assert!(
+        r.frames <= roverdyn_viewer::decimate::MAX_FRAMES && r.frames > 1000,
+        "{r:?}"
+    );
+    let html = std::fs::read_to_string(&r.path).expect("read");
+    // The last sample (t = 1 s) is kept, so playback reaches the end of the run.
+    assert!(html.contains("\"times_s\":[0.0,") && html.contains(",1.0],\"bodies\""));
+}
+
+#[test]
+fn missing_files_are_named() {
+    for file in ["poses.csv", "scene.json", "timeseries.csv"] {
+        let dir = temp_dir(&format!("missing-{file}"));
+        write_run(&dir, 5, "chassis");
+        std::fs::remove_file(dir.join(file)).expect("remove");
+        let text = error_of(&dir);
+        assert!(text.contains(file), "{file}: {text}");
+    }
+}
+
+#[test]
+fn an_empty_run_says_it_has_no_samples() {
+    let dir = temp_dir("empty");
+    write_run(&dir, 0, "chassis");
+    let text = error_of(&dir);
+    assert!(
+        text.contains("poses.csv") && text.contains("no samples"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_non_finite_pose_names_file_row_and_column() {
+    let dir = temp_dir("nan");
+    write_run(&dir, 4, "chassis");
+    let path = dir.join("poses.csv");
+    let text = std::fs::read_to_string(&path).expect("read");
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mut cells: Vec<String> = lines[2].split(',').map(String::from).collect();
+    cells[3] = "NaN".into();
+    lines[2] = cells.join(",");
+    std::fs::write(&path, lines.join("\n")).expect("write");
+    let text = error_of(&dir);
+    assert!(
+        text.contains("poses.csv") && text.contains("row 2") && text.contains("chassis.pz"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_wheel_on_a_body_without_poses_is_an_error_in_the_scene() {
+    let dir = temp_dir("wheelbody");
+    write_run(&dir, 3, "chassis");
+    let path = dir.join("scene.json");
+    let text = std::fs::read_to_string(&path).expect("read");
+    std::fs::write(
+        &path,
+        text.replace("\"body\":\"wheel\"", "\"body\":\"hub\""),
+    )
+    .expect("write");
+    let text = error_of(&dir);
+    assert!(
+        text.contains("scene.json") && text.contains("`hub`"),
+        "{text}"
+    );
+}
