@@ -40,7 +40,7 @@ class Viewer {
     this.gl = this.el("gl").getContext("webgl2", { antialias: true, preserveDrawingBuffer: true });
     if (this.gl) this.setUpScene();
     else showMessage("WebGL2 is not available in this browser, so the 3D view cannot be drawn; " +
-      "the time-series plot below still works.");
+      "the time-series plot beside it still works.");
   }
 
   // Frames the bodies' whole path: looking at its centre from the south-west, above.
@@ -73,8 +73,13 @@ class Viewer {
     const s = this.data.series, pts = [], ends = [];
     const at = f => [s[c.point[0]][f], s[c.point[1]][f], s[c.point[2]][f]];
     const on = f => s[c.normal_force][f] > 0 && at(f).every(v => v !== null);
+    // Lifted off the ground a little, so the depth test does not hide the line in the terrain.
+    const lift = 0.004 * this.camera.distance;
     for (let f = 1; f < this.times.length; f++) {
-      if (on(f - 1) && on(f)) { pts.push(...at(f - 1), ...at(f)); ends.push(f); }
+      if (on(f - 1) && on(f)) {
+        pts.push(...Vec3.add(at(f - 1), [0, 0, lift]), ...Vec3.add(at(f), [0, 0, lift]));
+        ends.push(f);
+      }
     }
     return { points: new Float32Array(pts), ends };
   }

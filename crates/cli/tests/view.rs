@@ -1,0 +1,63 @@
+//! `roverdyn view` and `run --viewer`: the page is written beside the run's files, and a folder
+//! that is not a run is bad input (exit code 2) naming the missing file.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn roverdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_roverdyn"))
+        .args(args)
+        .output()
+        .expect("run roverdyn")
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("roverdyn-cli-view-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn run_with_viewer_writes_the_page_and_view_rewrites_it() {
+    let out = temp_dir("run");
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/simple_pendulum.toml"
+    );
+    let o = roverdyn(&[
+        "run",
+        scenario,
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--viewer",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let page = out.join("viewer.html");
+    let first = std::fs::read_to_string(&page).expect("viewer.html after run --viewer");
+    assert!(
+        first.contains("\"bodies\":[{\"name\":\"bob\""),
+        "the pendulum's body is embedded"
+    );
+    std::fs::remove_file(&page).unwrap();
+    let o = roverdyn(&["view", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("viewer.html"));
+    assert_eq!(
+        std::fs::read_to_string(&page).expect("viewer.html after view"),
+        first
+    );
+    std::fs::remove_dir_all(out).unwrap();
+}
+
+#[test]
+fn view_of_a_folder_without_a_run_exits_2_naming_the_file() {
+    let dir = temp_dir("empty");
+    let o = roverdyn(&["view", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("scene.json") && e.contains("bad input"), "{e}");
+    assert!(!dir.join("viewer.html").exists());
+    std::fs::remove_dir_all(dir).unwrap();
+}
