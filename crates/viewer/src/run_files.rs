@@ -18,6 +18,9 @@ pub struct Table {
     pub rows: Vec<Vec<f64>>,
 }
 
+/// Per sample, per body, `X_WB` as `[px, py, pz, qw, qx, qy, qz]`.
+pub type PoseRows = Vec<Vec<[f64; 7]>>;
+
 /// The files of one run.
 #[derive(Debug, Clone)]
 pub struct RunFiles {
@@ -25,8 +28,8 @@ pub struct RunFiles {
     pub scene: Scene,
     /// Body names in `poses.csv` column order.
     pub body_names: Vec<String>,
-    /// Per sample, per body, `X_WB` as `[px, py, pz, qw, qx, qy, qz]`.
-    pub poses: Vec<Vec<[f64; 7]>>,
+    /// Per sample, per body, `X_WB`.
+    pub poses: PoseRows,
     /// Sample times [s].
     pub times_s: Vec<f64>,
     /// The time series (`t` first).
@@ -113,10 +116,7 @@ fn csv_reason(e: &csv::Error) -> String {
 }
 
 /// Groups the pose columns by body and checks every pose is finite.
-fn split_poses(
-    path: &Path,
-    table: &Table,
-) -> Result<(Vec<String>, Vec<Vec<[f64; 7]>>), ViewerError> {
+fn split_poses(path: &Path, table: &Table) -> Result<(Vec<String>, PoseRows), ViewerError> {
     let names = body_names(path, &table.columns)?;
     let mut poses = Vec::with_capacity(table.rows.len());
     for (i, row) in table.rows.iter().enumerate() {
@@ -148,7 +148,7 @@ fn non_finite(path: &Path, row: usize, t: f64, body: &str, k: usize, v: f64) -> 
 /// The body names of the header `t, <b>.px, <b>.py, …, <b>.qz, …`.
 fn body_names(path: &Path, columns: &[String]) -> Result<Vec<String>, ViewerError> {
     let pose_columns = &columns[1..];
-    if pose_columns.len() % 7 != 0 {
+    if !pose_columns.len().is_multiple_of(7) {
         return Err(ViewerError::input(
             path,
             format!("{} pose columns is not 7 per body", pose_columns.len()),
