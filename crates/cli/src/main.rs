@@ -31,6 +31,8 @@ enum Command {
     Bench(cmd::bench::Args),
     /// Write DIR/viewer.html: a run's 3D animation and plots as one offline page.
     View(cmd::view::Args),
+    /// Write a run as an animated glTF 2.0 binary (--gltf OUT.glb).
+    Export(cmd::export::Args),
     /// Single-wheel testbed: drawbar pull, torque and sinkage against slip.
     WheelTest(Box<cmd::wheel_test::Args>),
 }
@@ -61,6 +63,7 @@ fn main() -> ExitCode {
         Command::WheelTest(args) => cmd::wheel_test::run(*args),
         Command::Bench(args) => cmd::bench::run(args),
         Command::View(args) => cmd::view::run(args),
+        Command::Export(args) => cmd::export::run(args),
     };
     match result {
         Ok(code) => code,

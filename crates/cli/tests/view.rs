@@ -61,3 +61,35 @@ fn view_of_a_folder_without_a_run_exits_2_naming_the_file() {
     assert!(!dir.join("viewer.html").exists());
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn export_writes_a_glb_and_a_folder_without_a_run_exits_2() {
+    let out = temp_dir("export");
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/simple_pendulum.toml"
+    );
+    let o = roverdyn(&["run", scenario, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let glb = out.join("run.glb");
+    let o = roverdyn(&[
+        "export",
+        out.to_str().unwrap(),
+        "--gltf",
+        glb.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&glb).expect("run.glb");
+    assert_eq!(&bytes[..4], b"glTF");
+    let empty = temp_dir("export-empty");
+    let o = roverdyn(&[
+        "export",
+        empty.to_str().unwrap(),
+        "--gltf",
+        glb.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("scene.json"));
+    std::fs::remove_dir_all(out).unwrap();
+    std::fs::remove_dir_all(empty).unwrap();
+}

@@ -3,6 +3,7 @@
 //! triangulates numbers and needs no terrain maths.
 
 use crate::ViewerError;
+use crate::obstacle_mesh::Mesh;
 use roverdyn_geometry::spec::TerrainSpec;
 use roverdyn_geometry::{ParamRange, Surface};
 use serde::Serialize;
@@ -73,6 +74,30 @@ pub fn terrain_grid(
         ny: n,
         z_m,
     })
+}
+
+/// The grid as a triangle mesh in the world, two triangles per cell.
+pub fn terrain_mesh(g: &TerrainGrid) -> Mesh {
+    let mut positions_m = Vec::with_capacity(3 * g.nx * g.ny);
+    for j in 0..g.ny {
+        for i in 0..g.nx {
+            let x = g.x0_m + i as f64 * g.dx_m;
+            let y = g.y0_m + j as f64 * g.dy_m;
+            positions_m.extend([x as f32, y as f32, g.z_m[j * g.nx + i]]);
+        }
+    }
+    let mut indices = Vec::with_capacity(6 * g.nx * g.ny);
+    for j in 0..g.ny.saturating_sub(1) {
+        for i in 0..g.nx.saturating_sub(1) {
+            let k = (j * g.nx + i) as u32;
+            let (right, up) = (k + 1, k + g.nx as u32);
+            indices.extend([k, right, up + 1, k, up + 1, up]);
+        }
+    }
+    Mesh {
+        positions_m,
+        indices,
+    }
 }
 
 /// `range` inside a bounded parameter range (a DEM's extent), slightly in from its edges.
