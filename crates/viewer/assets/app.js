@@ -37,6 +37,7 @@ class Viewer {
     this.el = id => document.getElementById(id);
     this.camera = this.defaultCamera();
     this.maxNormalForce = this.contactForceMax();
+    this.markerScale = this.wheelRadiusMax();
     this.gl = this.el("gl").getContext("webgl2", { antialias: true, preserveDrawingBuffer: true });
     if (this.gl) this.setUpScene();
     else showMessage("WebGL2 is not available in this browser, so the 3D view cannot be drawn; " +
@@ -50,6 +51,13 @@ class Viewer {
     const radius = 0.5 * Vec3.norm(Vec3.sub(hi, lo)) + 0.5;
     return { target: centre, distance: 1.2 * radius / Math.sin(FOV_RAD / 2),
       azimuth: -Math.PI / 2.6, elevation: 0.45, follow: false };
+  }
+
+  // Contact markers are sized by the wheels, so they read the same at any zoom and rover size.
+  wheelRadiusMax() {
+    let r = 0;
+    for (const b of this.data.bodies) for (const w of b.wheels) r = Math.max(r, w.radius_m);
+    return r > 0 ? r : 0.1;
   }
 
   contactForceMax() {
@@ -74,7 +82,7 @@ class Viewer {
     const at = f => [s[c.point[0]][f], s[c.point[1]][f], s[c.point[2]][f]];
     const on = f => s[c.normal_force][f] > 0 && at(f).every(v => v !== null);
     // Lifted off the ground a little, so the depth test does not hide the line in the terrain.
-    const lift = 0.004 * this.camera.distance;
+    const lift = 0.02 * this.markerScale;
     for (let f = 1; f < this.times.length; f++) {
       if (on(f - 1) && on(f)) {
         pts.push(...Vec3.add(at(f - 1), [0, 0, lift]), ...Vec3.add(at(f), [0, 0, lift]));
@@ -136,8 +144,9 @@ class Viewer {
   }
 
   drawContacts(f) {
-    const s = this.data.series, r = this.renderer, size = 0.02 * this.camera.distance;
-    const arrowPerN = this.maxNormalForce > 0 ? 0.15 * this.camera.distance / this.maxNormalForce : 0;
+    // The largest normal force of the run draws an arrow of 3.5 wheel radii, out of the wheel.
+    const s = this.data.series, r = this.renderer, size = 0.12 * this.markerScale;
+    const arrowPerN = this.maxNormalForce > 0 ? 3.5 * this.markerScale / this.maxNormalForce : 0;
     for (const c of this.data.contacts) {
       const fn = s[c.normal_force][f], p = c.point.map(k => s[k][f]);
       if (!(fn > 0) || p.some(v => v === null)) continue;

@@ -159,11 +159,13 @@ fn page_bodies(
     Ok(bodies.collect())
 }
 
-/// The wheel as drawn: its surface's own size where the scene gives a shape (no shape is a
-/// sphere of the rim radius).
+/// The wheel as drawn: its surface's own size where the scene gives a shape. Without one the
+/// contact sees a sphere of the rim radius but the soil a rim of radius × width, so it is drawn
+/// as that rim, a cylinder, unless the rim is as wide as the sphere (a ball).
 fn page_wheel(w: &SceneWheel) -> PageWheel {
     let (ellipsoid, radius_m, width_m) = match &w.shape {
-        None => (true, w.radius_m, 2.0 * w.radius_m),
+        None if w.width_m >= 2.0 * w.radius_m => (true, w.radius_m, 2.0 * w.radius_m),
+        None => (false, w.radius_m, w.width_m),
         Some(WheelShapeSpec::Sphere { radius_m }) => (true, *radius_m, 2.0 * radius_m),
         Some(WheelShapeSpec::Spheroid {
             radius_m,
