@@ -5,8 +5,6 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use super::Failure;
-
 #[derive(clap::Args)]
 pub struct Args {
     /// The run folder, as written by `roverdyn run --out DIR`.
@@ -20,14 +18,8 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let report =
-        roverdyn_viewer::write_gltf(&args.dir, &args.scenario_dir, &args.gltf).map_err(|e| {
-            if e.is_input() {
-                Failure::BadInput.wrap(e)
-            } else {
-                Failure::Output.wrap(e)
-            }
-        })?;
+    let report = roverdyn_viewer::write_gltf(&args.dir, &args.scenario_dir, &args.gltf)
+        .map_err(super::view::failure)?;
     println!(
         "{}: {} bodies, {} keyframes, {:.1} kB",
         report.path.display(),

@@ -21,16 +21,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Writes the page and prints where, its frames and its size; unusable run files are bad
-/// input, a page that cannot be written is an output failure.
+/// Unusable run files are bad input; a file that cannot be written is an output failure.
+pub fn failure(e: ViewerError) -> anyhow::Error {
+    if e.is_input() {
+        Failure::BadInput.wrap(e)
+    } else {
+        Failure::Output.wrap(e)
+    }
+}
+
+/// Writes the page and prints where, its frames and its size.
 pub fn write_page(dir: &Path, scenario_dir: &Path) -> anyhow::Result<()> {
-    let report = roverdyn_viewer::write_viewer(dir, scenario_dir).map_err(|e: ViewerError| {
-        if e.is_input() {
-            Failure::BadInput.wrap(e)
-        } else {
-            Failure::Output.wrap(e)
-        }
-    })?;
+    let report = roverdyn_viewer::write_viewer(dir, scenario_dir).map_err(failure)?;
     let thinned = if report.frames < report.samples {
         format!(" (of {} samples, evenly thinned)", report.samples)
     } else {
