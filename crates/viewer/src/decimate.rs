@@ -4,11 +4,11 @@
 /// The most frames a page holds.
 pub const MAX_FRAMES: usize = 2000;
 
-/// Indices of the kept samples out of `n`: every `ceil(n / max_frames)`-th from the first,
-/// plus the last, so playback spans the whole run.
+/// Indices of the kept samples out of `n`: all when they fit, else every
+/// `ceil(n / (max_frames - 1))`-th from the first, plus the last, so playback spans the run.
 pub fn kept_samples(n: usize, max_frames: usize) -> Vec<usize> {
-    if n == 0 {
-        return Vec::new();
+    if n <= max_frames {
+        return (0..n).collect();
     }
     // One frame is reserved for the last sample.
     let stride = n.div_ceil(max_frames.saturating_sub(1).max(1));
@@ -28,6 +28,7 @@ mod tests {
         assert_eq!(kept_samples(5, 10), vec![0, 1, 2, 3, 4]);
         assert_eq!(kept_samples(1, 10), vec![0]);
         assert!(kept_samples(0, 10).is_empty());
+        assert_eq!(kept_samples(MAX_FRAMES, MAX_FRAMES).len(), MAX_FRAMES);
     }
 
     #[test]
