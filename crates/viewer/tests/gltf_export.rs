@@ -108,6 +108,7 @@ fn every_body_node_is_animated_with_one_key_per_sample_matching_the_poses() {
         }
     }
     assert_eq!(animation["channels"].as_array().unwrap().len(), 4);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -143,6 +144,7 @@ fn meshes_index_only_their_vertices_and_bound_their_positions() {
                 .all(|i| u32::from_le_bytes(i) < vertices)
         );
     }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -151,4 +153,5 @@ fn a_folder_without_a_run_names_the_missing_file() {
     let e = roverdyn_viewer::write_gltf(&dir, &dir, &dir.join("x.glb")).expect_err("no run");
     assert!(e.is_input() && e.to_string().contains("scene.json"), "{e}");
     assert!(!dir.join("x.glb").exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -181,6 +181,7 @@ fn the_page_draws_the_rover_moving_and_the_plot() {
         centroids[1] - centroids[0] > 50.0,
         "the rover did not move on screen: mean x {centroids:?} px"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -205,4 +206,5 @@ fn without_webgl_the_page_says_so_and_still_plots() {
     let img = read_png(&png);
     let (line, _) = matching(&img, VIEW_RIGHT_PX..WIDTH, is_plot_line);
     assert!(line > 100, "only {line} plot-line pixels without WebGL");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -28,6 +28,7 @@ fn the_page_is_one_file_that_fetches_nothing() {
     // The data element and the script: two closing tags, the body name's is escaped.
     assert_eq!(html.matches("</script>").count(), 2);
     assert!(html.contains(r"x<\/script>y"));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -43,6 +44,7 @@ fn a_long_run_is_thinned_to_at_most_the_frame_cap_with_both_ends() {
     let html = std::fs::read_to_string(&r.path).expect("read");
     // The last sample (t = 1 s) is kept, so playback reaches the end of the run.
     assert!(html.contains("\"times_s\":[0.0,") && html.contains(",1.0],\"bodies\""));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -53,6 +55,7 @@ fn missing_files_are_named() {
         std::fs::remove_file(dir.join(file)).expect("remove");
         let text = error_of(&dir);
         assert!(text.contains(file), "{file}: {text}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
 
@@ -65,6 +68,7 @@ fn an_empty_run_says_it_has_no_samples() {
         text.contains("poses.csv") && text.contains("no samples"),
         "{text}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -83,6 +87,7 @@ fn a_non_finite_pose_names_file_row_and_column() {
         text.contains("poses.csv") && text.contains("row 2") && text.contains("chassis.pz"),
         "{text}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -101,4 +106,5 @@ fn a_wheel_on_a_body_without_poses_is_an_error_in_the_scene() {
         text.contains("scene.json") && text.contains("`hub`"),
         "{text}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
