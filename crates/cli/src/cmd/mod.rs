@@ -2,8 +2,10 @@
 
 pub mod bench;
 pub mod check;
+pub mod export;
 pub mod graph;
 pub mod run;
+pub mod view;
 pub mod wheel_test;
 
 use roverdyn_scenario::Scenario;
