@@ -33,6 +33,8 @@ enum Command {
     View(cmd::view::Args),
     /// Write a run as an animated glTF 2.0 binary (--gltf OUT.glb).
     Export(cmd::export::Args),
+    /// Render PNG stills of a run at chosen times (headless Chromium).
+    Stills(cmd::stills::Args),
     /// Single-wheel testbed: drawbar pull, torque and sinkage against slip.
     WheelTest(Box<cmd::wheel_test::Args>),
 }
@@ -64,6 +66,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => cmd::bench::run(args),
         Command::View(args) => cmd::view::run(args),
         Command::Export(args) => cmd::export::run(args),
+        Command::Stills(args) => cmd::stills::run(args),
     };
     match result {
         Ok(code) => code,

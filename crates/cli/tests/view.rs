@@ -93,3 +93,56 @@ fn export_writes_a_glb_and_a_folder_without_a_run_exits_2() {
     std::fs::remove_dir_all(out).unwrap();
     std::fs::remove_dir_all(empty).unwrap();
 }
+
+/// The still's pixels as RGB triples.
+fn pixels(path: &std::path::Path) -> Vec<[u8; 3]> {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let step = info.color_type.samples();
+    buf[..info.buffer_size()]
+        .chunks(step)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect()
+}
+
+#[test]
+fn stills_render_the_run_at_the_times_asked_and_differ_between_them() {
+    let have_browser = std::path::Path::new("/usr/bin/chromium").is_file()
+        || std::env::var_os("ROVERDYN_CHROMIUM").is_some();
+    if !have_browser {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true but no Chromium for the stills test"
+        );
+        eprintln!("SKIPPED: no Chromium (install `chromium` or set ROVERDYN_CHROMIUM)");
+        return;
+    }
+    let out = temp_dir("stills");
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/simple_pendulum.toml"
+    );
+    let o = roverdyn(&["run", scenario, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = roverdyn(&[
+        "stills",
+        out.to_str().unwrap(),
+        "--times",
+        "0,0.5",
+        "--size",
+        "640x400",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let a = pixels(&out.join("still_0s.png"));
+    let b = pixels(&out.join("still_0.5s.png"));
+    assert_eq!(a.len(), 640 * 400);
+    // The pendulum swings between the two times, so the stills differ; a blank or frozen
+    // page would give the same pixels.
+    let changed = a.iter().zip(&b).filter(|(p, q)| p != q).count();
+    assert!(changed > 100, "only {changed} pixels changed");
+    // Not a single colour: something is drawn.
+    assert!(a.iter().any(|p| *p != a[0]));
+    std::fs::remove_dir_all(out).unwrap();
+}

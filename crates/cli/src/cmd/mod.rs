@@ -5,6 +5,7 @@ pub mod check;
 pub mod export;
 pub mod graph;
 pub mod run;
+pub mod stills;
 pub mod view;
 pub mod wheel_test;
 
