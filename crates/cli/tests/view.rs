@@ -109,9 +109,7 @@ fn pixels(path: &std::path::Path) -> Vec<[u8; 3]> {
 
 #[test]
 fn stills_render_the_run_at_the_times_asked_and_differ_between_them() {
-    let have_browser = std::path::Path::new("/usr/bin/chromium").is_file()
-        || std::env::var_os("ROVERDYN_CHROMIUM").is_some();
-    if !have_browser {
+    if roverdyn_viewer::stills::find_chromium().is_none() {
         assert!(
             std::env::var("CI").as_deref() != Ok("true"),
             "CI=true but no Chromium for the stills test"

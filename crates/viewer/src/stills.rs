@@ -11,7 +11,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// The browser flags: headless, no network of its own, software WebGL.
-const FLAGS: [&str; 10] = [
+pub const CHROMIUM_FLAGS: [&str; 10] = [
     "--headless",
     "--no-sandbox",
     "--disable-gpu",
@@ -27,12 +27,20 @@ const FLAGS: [&str; 10] = [
 /// Longest a still may take before the browser is stopped.
 const TIMEOUT: Duration = Duration::from_secs(90);
 
-/// The browser to render with: `ROVERDYN_CHROMIUM` if set, else `/usr/bin/chromium`.
+/// The browser to render with: `ROVERDYN_CHROMIUM` if set, else the first of Debian's and
+/// the usual install paths that exists.
 pub fn find_chromium() -> Option<PathBuf> {
-    let path = std::env::var_os("ROVERDYN_CHROMIUM")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("/usr/bin/chromium"));
-    path.is_file().then_some(path)
+    if let Some(p) = std::env::var_os("ROVERDYN_CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    [
+        "/usr/bin/chromium",
+        "/usr/bin/chromium-browser",
+        "/usr/bin/google-chrome",
+    ]
+    .into_iter()
+    .map(PathBuf::from)
+    .find(|p| p.is_file())
 }
 
 /// The still's file name for time `t_s`: `still_<t>s.png`, the time as written.
@@ -90,7 +98,7 @@ fn screenshot(
     ));
     let fail = |reason: String| ViewerError::input(browser, reason);
     let mut child = Command::new(browser)
-        .args(FLAGS)
+        .args(CHROMIUM_FLAGS)
         .arg(format!("--user-data-dir={}", profile.display()))
         .arg(format!("--window-size={width},{height}"))
         .arg(format!("--screenshot={}", png.display()))

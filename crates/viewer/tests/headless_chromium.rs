@@ -17,23 +17,9 @@ const WIDTH: u32 = 1200;
 const HEIGHT: u32 = 800;
 const VIEW_RIGHT_PX: u32 = WIDTH - 440;
 
-fn chromium() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("ROVERDYN_CHROMIUM") {
-        return Some(PathBuf::from(p));
-    }
-    [
-        "/usr/bin/chromium",
-        "/usr/bin/chromium-browser",
-        "/usr/bin/google-chrome",
-    ]
-    .into_iter()
-    .map(PathBuf::from)
-    .find(|p| p.exists())
-}
-
 /// Chromium, or `None` after saying why the test is skipped; in CI a missing browser fails.
 fn browser_or_skip() -> Option<PathBuf> {
-    let found = chromium();
+    let found = roverdyn_viewer::stills::find_chromium();
     if found.is_none() {
         assert!(
             std::env::var("CI").as_deref() != Ok("true"),
@@ -53,19 +39,8 @@ fn screenshot(browser: &Path, url: &str, png: &Path, extra: &[&str]) -> String {
     let log_path = png.with_extension("log");
     let log = File::create(&log_path).expect("log file");
     let mut child = Command::new(browser)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--use-angle=swiftshader",
-            "--enable-unsafe-swiftshader",
-            "--enable-logging=stderr",
-            "--v=0",
-        ])
+        .args(roverdyn_viewer::stills::CHROMIUM_FLAGS)
+        .args(["--enable-logging=stderr", "--v=0"])
         .arg(format!("--user-data-dir={}", profile.display()))
         .arg(format!("--window-size={WIDTH},{HEIGHT}"))
         .arg(format!("--screenshot={}", png.display()))
