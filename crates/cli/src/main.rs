@@ -33,6 +33,8 @@ enum Command {
     View(cmd::view::Args),
     /// Write a run as an animated glTF 2.0 binary (--gltf OUT.glb).
     Export(cmd::export::Args),
+    /// Plot recorded signals of a run against time (PNG and SVG).
+    Plot(cmd::plot::Args),
     /// Render PNG stills of a run at chosen times (headless Chromium).
     Stills(cmd::stills::Args),
     /// Single-wheel testbed: drawbar pull, torque and sinkage against slip.
@@ -67,6 +69,7 @@ fn main() -> ExitCode {
         Command::View(args) => cmd::view::run(args),
         Command::Export(args) => cmd::export::run(args),
         Command::Stills(args) => cmd::stills::run(args),
+        Command::Plot(args) => cmd::plot::run(args),
     };
     match result {
         Ok(code) => code,

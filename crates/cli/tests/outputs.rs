@@ -123,3 +123,39 @@ fn stage_timings_add_up_to_the_loop_wall_time() {
     assert!(summary.get("stage_times").is_none());
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+#[test]
+fn plot_draws_recorded_signals_and_names_a_missing_column() {
+    let (out, _) = run_into("examples/ball_rolling_down_slope.toml", "plot", &[]);
+    let o = Command::new(env!("CARGO_BIN_EXE_roverdyn"))
+        .arg("plot")
+        .arg(&out)
+        .args(["float.px", "float.pz"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(out.join("plot_float.px.svg")).unwrap();
+    assert!(
+        svg.contains("float.pz") && svg.contains("<polyline"),
+        "both series are drawn"
+    );
+    assert!(
+        std::fs::metadata(out.join("plot_float.px.png"))
+            .unwrap()
+            .len()
+            > 1000
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_roverdyn"))
+        .arg("plot")
+        .arg(&out)
+        .arg("float.speed")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("timeseries.csv") && e.contains("`float.speed`"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&out).unwrap();
+}
