@@ -102,6 +102,7 @@
 
 mod build;
 mod error;
+pub mod overrides;
 pub mod raw;
 pub mod scene;
 mod spec;
@@ -111,6 +112,7 @@ mod validate;
 
 pub use build::{ASSEMBLY_TOL, Assembly, Scenario};
 pub use error::ScenarioError;
+pub use overrides::Override;
 pub use scene::Scene;
 pub use spec::{BodyEntry, InitialJointState, JointEntry, ScenarioSpec, SimSettings};
 pub use templates::{Inherited, Origin};
@@ -138,13 +140,24 @@ pub fn load_spec(path: impl AsRef<Path>) -> Result<ScenarioSpec, ScenarioError> 
 /// and everything after them see the long form; errors about inherited values are annotated
 /// with the template they came from.
 pub fn parse_spec(file: impl AsRef<Path>, text: &str) -> Result<ScenarioSpec, ScenarioError> {
+    parse_spec_with(file, text, &[])
+}
+
+/// [`parse_spec`] with command-line overrides of keys applied first ([`overrides`]).
+pub fn parse_spec_with(
+    file: impl AsRef<Path>,
+    text: &str,
+    overrides: &[Override],
+) -> Result<ScenarioSpec, ScenarioError> {
     let file = file.as_ref();
     let toml_err = |e: &toml::de::Error| toml_error::map_toml_error(file, text, e);
     let mut doc = toml::de::DeTable::parse(text).map_err(|e| toml_err(&e))?;
-    let inherited = templates::expand(file, text, doc.get_mut())?;
+    overrides::apply(file, doc.get_mut(), text.len(), overrides)?;
+    let noted = |e| overrides::annotate(overrides, e);
+    let inherited = templates::expand(file, text, doc.get_mut()).map_err(noted)?;
     let raw = raw::RawScenario::deserialize(toml::de::Deserializer::from(doc))
-        .map_err(|e| inherited.annotate(toml_err(&e)))?;
-    let mut spec = validate::validate(file, raw).map_err(|e| inherited.annotate(e))?;
+        .map_err(|e| noted(inherited.annotate(toml_err(&e))))?;
+    let mut spec = validate::validate(file, raw).map_err(|e| noted(inherited.annotate(e)))?;
     spec.inherited = inherited;
     Ok(spec)
 }
