@@ -61,9 +61,37 @@ pub fn ensure_dir(dir: &Path) -> Result<(), OutputError> {
     })
 }
 
+/// Creates the folder `dir` if needed and checks that a file can be created in it, so a run
+/// whose outputs could not be written fails before it starts.
+pub fn ensure_writable_dir(dir: &Path) -> Result<(), OutputError> {
+    ensure_dir(dir)?;
+    let probe = dir.join(format!(".roverdyn-write-probe-{}", std::process::id()));
+    let created = File::create(&probe).map_err(|source| OutputError {
+        path: dir.to_path_buf(),
+        source,
+    });
+    let _ = fs::remove_file(&probe);
+    created.map(drop)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_folder_where_no_file_can_be_made_is_refused_before_the_run() {
+        // /proc exists and is a folder, but nobody, not even root, can create files in it.
+        let err = ensure_writable_dir(Path::new("/proc")).unwrap_err();
+        assert_eq!(err.path, Path::new("/proc"));
+        let dir = std::env::temp_dir().join(format!("roverdyn-io-probe-{}", std::process::id()));
+        ensure_writable_dir(&dir).unwrap();
+        assert_eq!(
+            fs::read_dir(&dir).unwrap().count(),
+            0,
+            "the probe is removed"
+        );
+        fs::remove_dir(&dir).unwrap();
+    }
 
     #[test]
     fn writes_whole_files_and_leaves_no_temporary_behind() {

@@ -17,6 +17,7 @@
 //! dt_s = 1e-3                          # fixed step, or the largest adaptive step
 //! integrator = "rk4"                   # "semi-implicit-euler" | "rk4" | "dopri5"
 //! # rtol = 1e-6, atol = 1e-9           # dopri5 only
+//! # max_relative_energy_residual = 0.1 # diverged when |energy residual| > this × energy scale
 //!
 //! [output]
 //! sample_interval_s = 0.01             # default dt_s; a whole multiple of dt_s for fixed steps

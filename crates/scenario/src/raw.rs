@@ -52,6 +52,9 @@ pub struct RawSimulation {
     pub rtol: Option<f64>,
     /// Absolute tolerance (dopri5).
     pub atol: Option<f64>,
+    /// The run is declared diverged when |energy residual| exceeds this share of its energy
+    /// scale; default [`crate::SimSettings::DEFAULT_MAX_RELATIVE_ENERGY_RESIDUAL`].
+    pub max_relative_energy_residual: Option<f64>,
 }
 
 /// `[output]`.

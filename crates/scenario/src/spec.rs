@@ -92,6 +92,9 @@ pub struct SimSettings {
     /// Interval between output samples [s]. For fixed-step integrators a whole multiple of
     /// `dt_s`.
     pub sample_interval_s: f64,
+    /// The share of the energy scale the audit residual may reach before the run is declared
+    /// diverged.
+    pub max_relative_energy_residual: f64,
 }
 
 impl SimSettings {
@@ -99,6 +102,12 @@ impl SimSettings {
     pub const DEFAULT_RTOL: f64 = 1e-6;
     /// Default absolute tolerance of the adaptive integrator.
     pub const DEFAULT_ATOL: f64 = 1e-9;
+    /// Default divergence threshold: 10 % of the run's energy scale (see
+    /// `roverdyn_sim::RunSettings::DEFAULT_MAX_RELATIVE_ENERGY_RESIDUAL`, which it equals).
+    pub const DEFAULT_MAX_RELATIVE_ENERGY_RESIDUAL: f64 = 0.1;
+    /// The most steps a scenario may ask for (`duration_s / dt_s`): at a million steps per
+    /// second that is three hours of wall time; more is a typo, not a run.
+    pub const MAX_STEPS: f64 = 1e10;
 
     /// The settings to build a [`roverdyn_integrators::Integrator`] from.
     pub fn integrator_settings(&self) -> IntegratorSettings {

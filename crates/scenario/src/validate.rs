@@ -216,6 +216,21 @@ fn settings(
             format!("must not exceed duration_s = {duration_s}, got {dt_s}"),
         );
     }
+    let steps = (duration_s / dt_s).ceil();
+    if steps > SimSettings::MAX_STEPS {
+        let count = if steps.is_finite() {
+            format!("{steps:.3e}")
+        } else {
+            format!("more than {:.3e}", f64::MAX)
+        };
+        return cx.err(
+            "simulation.duration_s",
+            format!(
+                "{duration_s:e} s at dt_s = {dt_s:e} s would take {count} steps, more than the {:.0e} a run may take; shorten the run or lengthen the step",
+                SimSettings::MAX_STEPS
+            ),
+        );
+    }
     let integrator: IntegratorKind = match sim.integrator.parse() {
         Ok(k) => k,
         Err(e) => return cx.err("simulation.integrator", e.to_string()),
@@ -232,6 +247,10 @@ fn settings(
     };
     let rtol = tolerance("rtol", sim.rtol, SimSettings::DEFAULT_RTOL)?;
     let atol = tolerance("atol", sim.atol, SimSettings::DEFAULT_ATOL)?;
+    let max_relative_energy_residual = match sim.max_relative_energy_residual {
+        Some(x) => positive(cx, "simulation.max_relative_energy_residual", x)?,
+        None => SimSettings::DEFAULT_MAX_RELATIVE_ENERGY_RESIDUAL,
+    };
     let sample_interval_s = match out.and_then(|o| o.sample_interval_s) {
         Some(s) => positive(cx, "output.sample_interval_s", s)?,
         None => dt_s,
@@ -253,6 +272,7 @@ fn settings(
         rtol,
         atol,
         sample_interval_s,
+        max_relative_energy_residual,
     })
 }
 

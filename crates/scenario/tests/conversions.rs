@@ -139,6 +139,7 @@ fn defaults_and_integrator_settings() {
             rtol: 1e-8,
             atol: SimSettings::DEFAULT_ATOL,
             sample_interval_s: 0.05,
+            max_relative_energy_residual: SimSettings::DEFAULT_MAX_RELATIVE_ENERGY_RESIDUAL,
         }
     );
     let i = s.settings.integrator_settings();

@@ -1,14 +1,22 @@
 //! Run outputs: the sampled time series and the summary, written atomically.
 //!
 //! A reader never sees a half-written file: each file is written to a temporary sibling, flushed
-//! to disk and renamed over the target. A run that stops early (divergence) still writes what it
-//! sampled so far. During a run the [`crate::recorder`]s write; these functions write a whole
-//! series or value at once.
+//! to disk and renamed over the target. A run that stops early (divergence, a signal) still
+//! writes what it sampled so far. During a run the [`crate::recorder`]s write; these functions
+//! write a whole series or value at once.
+//!
+//! How "written as produced" and "atomic" combine: a [`CsvFile`] streams its rows into the
+//! hidden temporary sibling (`.NAME.tmp-PID`) and pushes them to disk at least every
+//! [`CsvFile::FLUSH_INTERVAL`] of wall time, but shows the file under its final name only when
+//! it is committed. A run ended by SIGINT or SIGTERM commits as usual; a run killed outright
+//! (SIGKILL, power loss) leaves its rows up to the last flush in the hidden sibling, where they
+//! can be recovered, and never a truncated file under the final name.
 
 use serde::Serialize;
 use std::fs::{self, File};
 use std::io::{self, BufWriter};
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 /// A table of sampled signals: one column name per signal, one row per sample time.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -35,7 +43,7 @@ impl TimeSeries {
     }
 }
 
-pub use roverdyn_io::{OutputError, ensure_dir, write_atomic};
+pub use roverdyn_io::{OutputError, ensure_dir, ensure_writable_dir, write_atomic};
 
 /// A CSV file written row by row into a temporary sibling and renamed over the target at the
 /// end. Fields are quoted where a name needs it (a comma, a quote, a line break), so no name
@@ -46,6 +54,8 @@ pub struct CsvFile {
     tmp: PathBuf,
     writer: Option<csv::Writer<BufWriter<File>>>,
     field: String,
+    flush_interval: Duration,
+    last_flush: Instant,
 }
 
 impl CsvFile {
@@ -58,7 +68,23 @@ impl CsvFile {
             tmp,
             writer: None,
             field: String::new(),
+            flush_interval: Self::FLUSH_INTERVAL,
+            last_flush: Instant::now(),
         }
+    }
+
+    /// The longest wall time rows stay in memory before they are pushed to disk.
+    pub const FLUSH_INTERVAL: Duration = Duration::from_secs(1);
+
+    /// The same file, flushed at least every `interval` instead of [`CsvFile::FLUSH_INTERVAL`].
+    pub fn flushed_every(mut self, interval: Duration) -> Self {
+        self.flush_interval = interval;
+        self
+    }
+
+    /// The hidden sibling the rows go to until [`CsvFile::commit`].
+    pub fn temporary_path(&self) -> &Path {
+        &self.tmp
     }
 
     fn error(&self, source: impl Into<io::Error>) -> OutputError {
@@ -77,6 +103,7 @@ impl CsvFile {
         w.write_record(header.iter().map(|h| h.as_ref()))
             .map_err(|e| self.error(io::Error::other(e)))?;
         self.writer = Some(w);
+        self.last_flush = Instant::now();
         Ok(())
     }
 
@@ -97,7 +124,21 @@ impl CsvFile {
             let _ = write!(self.field, "{v}");
             w.write_field(&self.field).map_err(fail)?;
         }
-        w.write_record(None::<&[u8]>).map_err(fail)
+        w.write_record(None::<&[u8]>).map_err(fail)?;
+        if self.last_flush.elapsed() >= self.flush_interval {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Pushes the rows written so far to disk (the temporary file; see the module doc).
+    fn flush(&mut self) -> Result<(), OutputError> {
+        let Some(w) = self.writer.as_mut() else {
+            return Ok(());
+        };
+        let result = w.flush().and_then(|()| w.get_ref().get_ref().sync_data());
+        self.last_flush = Instant::now();
+        result.map_err(|e| self.error(e))
     }
 
     /// Flushes, syncs and renames the file into place.
@@ -229,6 +270,21 @@ mod tests {
         // Plain names stay unquoted: the header line is the names joined by commas.
         let text = fs::read_to_string(&path).unwrap();
         assert!(text.starts_with("t,\"a,b\","));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn rows_reach_the_disk_before_the_commit() {
+        let dir = temp_dir("flush");
+        let mut f = CsvFile::new(dir.join("ts.csv")).flushed_every(Duration::ZERO);
+        f.create(&["t", "x"]).unwrap();
+        f.write_row(&[0.5, 2.0]).unwrap();
+        // Another process (a reader after a kill) sees the row in the temporary file already.
+        let text = fs::read_to_string(f.temporary_path()).unwrap();
+        assert_eq!(text, "t,x\n0.5,2\n");
+        assert!(!dir.join("ts.csv").exists());
+        f.commit().unwrap();
+        assert_eq!(fs::read_to_string(dir.join("ts.csv")).unwrap(), text);
         fs::remove_dir_all(&dir).unwrap();
     }
 

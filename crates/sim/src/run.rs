@@ -14,6 +14,8 @@ use nalgebra::DVector;
 use roverdyn_integrators::{IntegrateError, Integrator, IntegratorSettings};
 use roverdyn_multibody::{self as mb, Model, State, Workspace};
 use roverdyn_system::{Component, ComponentStates, ComponentStatesMut, MechanismView, PortEfforts};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::columns::{column_names, push_joint_values};
@@ -36,17 +38,20 @@ pub struct RunSettings {
     pub integrator: IntegratorSettings,
     /// Interval between output rows [s]; the run lands exactly on each sample time.
     pub sample_interval_s: f64,
-    /// The run is declared divergent when the audit residual exceeds this many times the run's
-    /// energy scale (see `energy_scale`). A healthy run's residual is a tiny fraction of it.
-    pub max_energy_growth: f64,
+    /// The run is declared diverged when |audit residual| exceeds this share of the run's
+    /// energy scale (see `energy_scale`); the summary reports the largest share seen. A
+    /// healthy run's residual is integration error, a tiny fraction of the scale.
+    pub max_relative_energy_residual: f64,
     /// Measure the wall time of each stage ([`Summary::stage_times`]).
     pub stage_timings: bool,
 }
 
 impl RunSettings {
-    /// The default energy-runaway threshold: a healthy run's audit residual stays many orders
-    /// of magnitude below ten times its energy scale.
-    pub const DEFAULT_MAX_ENERGY_GROWTH: f64 = 10.0;
+    /// The default divergence threshold, 10 % of the energy scale. The examples stay below
+    /// 5e-8 of it (the largest, the wong-reece rover on sand, at 4.1e-8), a stable but coarse
+    /// step a few per cent, while the blow-ups seen in practice (an RK4 pendulum at dt = 1 s,
+    /// a ball thrown by a 1e12 N/m contact) reach 0.35 and 1.5 at their first samples.
+    pub const DEFAULT_MAX_RELATIVE_ENERGY_RESIDUAL: f64 = 0.1;
 
     /// `duration_s` with steps of `dt_s` by `integrator`, a sample every step, the default
     /// runaway threshold and no stage timers.
@@ -56,7 +61,7 @@ impl RunSettings {
             dt_s,
             integrator,
             sample_interval_s: dt_s,
-            max_energy_growth: Self::DEFAULT_MAX_ENERGY_GROWTH,
+            max_relative_energy_residual: Self::DEFAULT_MAX_RELATIVE_ENERGY_RESIDUAL,
             stage_timings: false,
         }
     }
@@ -123,6 +128,8 @@ struct Progress {
     gravity_exchange: f64,
     last_residual: f64,
     max_residual: f64,
+    /// The largest |residual| / energy scale over the samples.
+    max_relative_residual: f64,
     max_loop_m: f64,
     max_loop_rad: f64,
     status: Option<RunStatus>,
@@ -166,6 +173,7 @@ pub struct Simulation<'m> {
     tiny: f64,
     timer: StageTimer,
     wall: Duration,
+    stop: Option<Arc<AtomicBool>>,
 }
 
 fn validate(settings: &RunSettings, model: &Model, initial: &State) -> Result<(), SetupError> {
@@ -182,7 +190,10 @@ fn validate(settings: &RunSettings, model: &Model, initial: &State) -> Result<()
     positive("duration_s", settings.duration_s)?;
     positive("dt_s", settings.dt_s)?;
     positive("sample_interval_s", settings.sample_interval_s)?;
-    positive("max_energy_growth", settings.max_energy_growth)?;
+    positive(
+        "max_relative_energy_residual",
+        settings.max_relative_energy_residual,
+    )?;
     if initial.q.len() != model.nq() || initial.v.len() != model.nv() {
         return Err(SetupError::InitialState(format!(
             "q has {} and v has {} entries, the model needs {} and {}",
@@ -277,6 +288,7 @@ impl<'m> Simulation<'m> {
                 gravity_exchange: 0.0,
                 last_residual: 0.0,
                 max_residual: 0.0,
+                max_relative_residual: 0.0,
                 max_loop_m: 0.0,
                 max_loop_rad: 0.0,
                 status: None,
@@ -287,6 +299,7 @@ impl<'m> Simulation<'m> {
             tiny: 64.0 * f64::EPSILON * t_end.abs().max(settings.dt_s),
             timer: StageTimer::new(settings.stage_timings),
             wall: Duration::ZERO,
+            stop: None,
             settings: settings.clone(),
             sys,
         })
@@ -307,7 +320,13 @@ impl<'m> Simulation<'m> {
         &self.sys
     }
 
-    /// Whether the run has ended (completed or diverged).
+    /// Ends the run as [`RunStatus::Interrupted`] at the end of the first step after `flag`
+    /// becomes true (a signal handler sets it), so the samples so far are finished as usual.
+    pub fn stop_on(&mut self, flag: Arc<AtomicBool>) {
+        self.stop = Some(flag);
+    }
+
+    /// Whether the run has ended (completed, diverged or interrupted).
     pub fn finished(&self) -> bool {
         self.progress.status.is_some()
     }
@@ -385,8 +404,17 @@ impl<'m> Simulation<'m> {
                 break;
             }
             self.step(recorders, progress)?;
+            if self.progress.status.is_none() && self.stop_requested() {
+                self.progress.status = Some(RunStatus::Interrupted { t_s: self.state.t });
+            }
         }
         Ok(())
+    }
+
+    fn stop_requested(&self) -> bool {
+        self.stop
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
     }
 
     /// One step through all stages.
@@ -659,14 +687,20 @@ impl<'m> Simulation<'m> {
             &self.state.x.as_slice()[audit_start..],
         );
         let residual = p.last_residual;
-        // A NaN residual is a runaway too, hence not `residual > limit`.
-        let within = residual.abs() <= self.settings.max_energy_growth * scale;
-        if !within {
+        let relative = residual.abs() / scale;
+        // NaN propagates through `max` as the other operand, so a NaN share is kept explicitly.
+        p.max_relative_residual = if relative.is_nan() {
+            relative
+        } else {
+            p.max_relative_residual.max(relative)
+        };
+        let limit = self.settings.max_relative_energy_residual;
+        // A NaN residual is a runaway too, hence not `relative > limit`.
+        if relative.is_nan() || relative > limit {
             p.status = Some(RunStatus::Diverged {
                 t_s: self.state.t,
                 reason: format!(
-                    "energy runaway: audit residual {residual:.3e} J exceeds {} × the run's energy scale {scale:.3e} J",
-                    self.settings.max_energy_growth
+                    "energy runaway: audit residual {residual:.3e} J is {relative:.3e} of the run's energy scale {scale:.3e} J, above max_relative_energy_residual = {limit}"
                 ),
             });
         }
@@ -727,6 +761,7 @@ impl<'m> Simulation<'m> {
             steps_per_s: rate(p.steps as f64),
             final_energy_residual_j: p.last_residual,
             max_abs_energy_residual_j: p.max_residual,
+            max_relative_energy_residual: p.max_relative_residual,
             constraint_work_j: x[layout.audit(Audit::ConstraintWork)],
             max_loop_violation_m: p.max_loop_m,
             max_loop_violation_rad: p.max_loop_rad,

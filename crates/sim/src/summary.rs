@@ -17,6 +17,12 @@ pub enum RunStatus {
         /// What went wrong.
         reason: String,
     },
+    /// The run was asked to stop (a signal, through [`crate::Simulation::stop_on`]) and ended
+    /// at the end of the step in progress; the samples up to `t_s` are kept.
+    Interrupted {
+        /// Time of the last state [s].
+        t_s: f64,
+    },
 }
 
 /// The figures a run reports in `summary.json`.
@@ -43,6 +49,9 @@ pub struct Summary {
     pub final_energy_residual_j: f64,
     /// Largest |residual| over the samples [J].
     pub max_abs_energy_residual_j: f64,
+    /// Largest |residual| / energy scale over the samples: the share that
+    /// [`crate::RunSettings::max_relative_energy_residual`] bounds.
+    pub max_relative_energy_residual: f64,
     /// Energy the loop-drift stabilisation did, ∫ P_constraint dt, at the end [J].
     pub constraint_work_j: f64,
     /// Largest loop-closure position error over the samples [m].

@@ -365,7 +365,7 @@ fn a_diverging_run_stops_and_keeps_its_samples() {
                 "{reason}"
             );
         }
-        RunStatus::Completed => panic!("the run should have diverged"),
+        other => panic!("the run should have diverged: {other:?}"),
     }
     assert!(
         out.series.rows.len() >= 2,

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod check;
 pub mod graph;
 pub mod run;
+pub mod signals;
 pub mod wheel_test;
 
 use roverdyn_scenario::Scenario;
@@ -29,8 +30,11 @@ pub fn load_scenario(path: Option<&Path>) -> anyhow::Result<Scenario> {
 /// The run settings of a scenario: its step, span, method and sampling, with the simulator's
 /// defaults for the rest. The one place a scenario's settings become a run's.
 pub fn run_settings(s: &roverdyn_scenario::SimSettings) -> roverdyn_sim::RunSettings {
-    roverdyn_sim::RunSettings::new(s.duration_s, s.dt_s, s.integrator_settings())
-        .sampled_every(s.sample_interval_s)
+    let mut settings =
+        roverdyn_sim::RunSettings::new(s.duration_s, s.dt_s, s.integrator_settings())
+            .sampled_every(s.sample_interval_s);
+    settings.max_relative_energy_residual = s.max_relative_energy_residual;
+    settings
 }
 
 /// Failure classes that map to exit codes; attach one with `anyhow::Error::context`-free

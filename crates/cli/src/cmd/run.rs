@@ -1,5 +1,6 @@
 //! `roverdyn run [SCENARIO] --out DIR`: simulate and write `timeseries.csv`, `summary.json`,
-//! and the body poses with their scene (`poses.csv`, `scene.json`).
+//! and the body poses with their scene (`poses.csv`, `scene.json`). SIGINT and SIGTERM end
+//! the run at the end of its step with `status = "interrupted"` ([`super::signals`]).
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -7,6 +8,7 @@ use roverdyn_scenario::Scenario;
 use roverdyn_sim::{
     CsvRecorder, PoseRecorder, Recorder, RunStatus, Simulation, Summary, SummaryRecorder,
 };
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -42,10 +44,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let components = scenario
         .components()
         .map_err(|e| Failure::BadInput.wrap(e))?;
-    // The folder is made before the run, so an unwritable output fails at once.
-    roverdyn_sim::output::ensure_dir(&args.out).map_err(|e| Failure::Output.wrap(e))?;
+    // The folder is made and probed before the run, so an unwritable output fails at once.
+    roverdyn_sim::output::ensure_writable_dir(&args.out).map_err(|e| Failure::Output.wrap(e))?;
     let mut sim = Simulation::new(model, components, initial_state, &run_settings)
         .map_err(|e| Failure::BadInput.wrap(e))?;
+    let signals = super::signals::StopSignals::install()?;
+    sim.stop_on(signals.flag.clone());
     let mut csv = CsvRecorder::new(args.out.join("timeseries.csv"));
     let mut poses = PoseRecorder::new(
         args.out.join("poses.csv"),
@@ -80,6 +84,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     match &s.status {
         RunStatus::Completed => Ok(ExitCode::SUCCESS),
+        RunStatus::Interrupted { t_s } => {
+            eprintln!("interrupted at t = {t_s} s; the samples so far were written");
+            Ok(ExitCode::from(signals.exit_code()))
+        }
         RunStatus::Diverged { t_s, reason } => {
             Err(Failure::Simulation.wrap(anyhow::anyhow!("diverged at t = {t_s} s: {reason}")))
                 .context("the samples before the divergence were written")
@@ -151,10 +159,10 @@ fn print_ledger(s: &Summary) {
 }
 
 fn progress_bar(duration_s: f64, quiet: bool) -> ProgressBar {
-    if quiet {
+    // Hidden when stderr is not a terminal, so logs and CI output stay clean.
+    if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
-    // indicatif hides itself when stderr is not a terminal, so CI logs stay clean.
     let bar = ProgressBar::new((duration_s * 1e3) as u64);
     if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} ms simulated, eta {eta}")
     {

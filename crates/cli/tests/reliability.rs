@@ -1,0 +1,244 @@
+//! Reliability end to end: a run that blows up is reported as diverged, a signal ends a run
+//! with its samples and an `interrupted` summary, and absurd requested work is refused.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("roverdyn-rel-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `examples/NAME` with each `(from, to)` replaced once (asserted, so an edited example
+/// cannot silently turn a test into a no-op).
+fn edited_example(name: &str, edits: &[(&str, &str)]) -> String {
+    let mut text = std::fs::read_to_string(repo().join("examples").join(name)).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name} has no `{from}`");
+        text = text.replacen(from, to, 1);
+    }
+    text
+}
+
+fn run_scenario(dir: &Path, text: &str, command: &str) -> Output {
+    let file = dir.join("scenario.toml");
+    std::fs::write(&file, text).unwrap();
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_roverdyn"));
+    cmd.arg(command).arg(&file);
+    if command == "run" {
+        cmd.arg("--out").arg(dir.join("out")).arg("--quiet");
+    }
+    cmd.output().unwrap()
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("out/summary.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// Asserts a diverged run: exit 1, `status = "diverged"`, an energy-runaway reason, and a
+/// largest relative residual above the default threshold (0.1) reported in the summary.
+fn assert_diverged_by_energy(dir: &Path, o: &Output) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let s = summary(dir);
+    assert_eq!(s["status"], "diverged", "{s}");
+    assert!(
+        s["reason"].as_str().unwrap().contains("energy runaway"),
+        "{s}"
+    );
+    assert!(
+        s["max_relative_energy_residual"].as_f64().unwrap() > 0.1,
+        "{s}"
+    );
+}
+
+#[test]
+fn an_rk4_pendulum_at_one_second_steps_is_reported_as_diverged() {
+    // ω·h = √(g/L)·1 s = 3.1 is beyond RK4's stability limit 2.83 on the imaginary axis: the
+    // first step alone changes the energy by a third of |H| (it was "completed" before).
+    let dir = temp_dir("pendulum");
+    let text = edited_example(
+        "simple_pendulum.toml",
+        &[
+            ("dt_s = 1e-3", "dt_s = 1.0"),
+            ("sample_interval_s = 0.01", "sample_interval_s = 1.0"),
+        ],
+    );
+    let o = run_scenario(&dir, &text, "run");
+    assert_diverged_by_energy(&dir, &o);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_ball_thrown_by_a_stiff_contact_is_reported_as_diverged() {
+    // A 10 kg ball pressed 0.05 mm into a 1e12 N/m contact, RK4 at 10 µs: h·√(k/m) = 3.2 > 2.83,
+    // so the first step throws it with more energy than the spring held (residual 1.5 × the
+    // energy scale, which the old threshold of 10 × let through).
+    let dir = temp_dir("ball");
+    let text = edited_example(
+        "ball_rolling_down_slope.toml",
+        &[
+            ("duration_s = 2.0", "duration_s = 0.01"),
+            ("dt_s = 2e-4", "dt_s = 1e-5"),
+            ("sample_interval_s = 0.01", "sample_interval_s = 1e-5"),
+            (
+                "p0_m = [0.068372, 0.0, 0.187849]",
+                "p0_m = [0.068372, 0.0, 0.1878]",
+            ),
+            (
+                "normal_stiffness_n_per_m = 1e6",
+                "normal_stiffness_n_per_m = 1e12",
+            ),
+            (
+                "normal_damping_n_s_per_m = 6.3e3",
+                "normal_damping_n_s_per_m = 0",
+            ),
+        ],
+    );
+    let o = run_scenario(&dir, &text, "run");
+    assert_diverged_by_energy(&dir, &o);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn the_divergence_threshold_is_a_scenario_setting() {
+    // The same pendulum with a threshold above its residual share completes, and reports it.
+    let dir = temp_dir("threshold");
+    let text = edited_example(
+        "simple_pendulum.toml",
+        &[
+            (
+                "dt_s = 1e-3",
+                "dt_s = 1.0\nmax_relative_energy_residual = 0.9",
+            ),
+            ("sample_interval_s = 0.01", "sample_interval_s = 1.0"),
+            ("duration_s = 10.0", "duration_s = 1.0"),
+        ],
+    );
+    let o = run_scenario(&dir, &text, "run");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let share = summary(&dir)["max_relative_energy_residual"]
+        .as_f64()
+        .unwrap();
+    assert!(share > 0.1 && share < 0.9, "{share}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn absurd_requested_work_is_refused_by_check_with_the_step_count() {
+    let dir = temp_dir("absurd");
+    for (duration, steps) in [
+        ("1e308", "more than 1.798e308 steps"),
+        ("1e12", "1.000e15 steps"),
+    ] {
+        let text = edited_example(
+            "simple_pendulum.toml",
+            &[("duration_s = 10.0", &format!("duration_s = {duration}"))],
+        );
+        let o = run_scenario(&dir, &text, "check");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("scenario.toml") && err.contains("simulation.duration_s"),
+            "{err}"
+        );
+        assert!(err.contains(steps), "{err}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// Rows in the time series written so far: the hidden temporary file while the run goes on.
+fn rows_written(out: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return 0;
+    };
+    entries
+        .filter_map(Result::ok)
+        .filter(|e| {
+            e.file_name()
+                .to_string_lossy()
+                .starts_with(".timeseries.csv.tmp")
+        })
+        .map(|e| std::fs::read_to_string(e.path()).map_or(0, |t| t.lines().count()))
+        .sum::<usize>()
+        .saturating_sub(1)
+}
+
+fn interrupt_a_long_run(signal: &str, tag: &str) -> (Output, PathBuf) {
+    let dir = temp_dir(tag);
+    // 10⁴ s of pendulum at 1 ms steps: hours in a debug build, so only the signal ends it.
+    let text = edited_example(
+        "simple_pendulum.toml",
+        &[("duration_s = 10.0", "duration_s = 1e4")],
+    );
+    let file = dir.join("scenario.toml");
+    std::fs::write(&file, text).unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_roverdyn"))
+        .arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .arg("--quiet")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Rows reach the disk at least every second, so they show up while the run goes on.
+    let start = Instant::now();
+    while rows_written(&dir.join("out")) < 10 {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "no rows flushed within a minute"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let kill = Command::new("kill")
+        .arg(format!("-{signal}"))
+        .arg(child.id().to_string())
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    (child.wait_with_output().unwrap(), dir)
+}
+
+fn assert_interrupted(signal: &str, code: i32) {
+    let (o, dir) = interrupt_a_long_run(signal, signal);
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let s = summary(&dir);
+    assert_eq!(s["status"], "interrupted", "{s}");
+    let t_s = s["t_s"].as_f64().unwrap();
+    let text = std::fs::read_to_string(dir.join("out/timeseries.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() >= 10, "{} rows", rows.len());
+    // Every row up to the interruption, complete and in order, the last one before t_s.
+    assert!(rows.iter().all(|r| r.len() == rows[0].len()));
+    assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]));
+    assert!(rows.last().unwrap()[0] <= t_s && t_s < 1e4);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn sigterm_ends_a_run_with_its_samples_an_interrupted_summary_and_exit_143() {
+    assert_interrupted("TERM", 143);
+}
+
+#[test]
+fn sigint_ends_a_run_with_its_samples_an_interrupted_summary_and_exit_130() {
+    assert_interrupted("INT", 130);
+}
