@@ -16,6 +16,15 @@ pub(crate) fn build(
     blocks: Vec<(String, Block)>,
     inputs: Vec<String>,
 ) -> Result<BondGraph, GraphError> {
+    for e in &elements {
+        roverdyn_io::names::check_name(&e.name, roverdyn_io::names::Dots::Allowed).map_err(
+            |reason| GraphError::Element {
+                element: roverdyn_io::names::printable(&e.name),
+                kind: e.kind.label(),
+                reason,
+            },
+        )?;
+    }
     unique("element", elements.iter().map(|e| e.name.as_str()))?;
     unique("block", blocks.iter().map(|b| b.0.as_str()))?;
     unique("input", inputs.iter().map(|s| s.as_str()))?;

@@ -62,7 +62,8 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(err) => {
-            eprintln!("error: {}", describe(&err));
+            // Messages quote what the user wrote; escaped, it cannot drive the terminal.
+            eprintln!("error: {}", roverdyn_io::names::printable(&describe(&err)));
             cmd::exit_code_for(&err)
         }
     }

@@ -32,12 +32,10 @@ fn hash_of_run(example: &Path, out: &Path) -> String {
         .arg("--quiet")
         .output()
         .unwrap();
-    assert!(
-        o.status.success(),
-        "{}: {}",
-        example.display(),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{}: {err}", example.display());
+    // The examples are written to be stable: no pre-run warning may fire for them.
+    assert!(!err.contains("warning"), "{}: {err}", example.display());
     let bytes = std::fs::read(out.join("timeseries.csv")).unwrap();
     Sha256::digest(&bytes)
         .iter()

@@ -104,6 +104,10 @@ fn a_ball_thrown_by_a_stiff_contact_is_reported_as_diverged() {
     );
     let o = run_scenario(&dir, &text, "run");
     assert_diverged_by_energy(&dir, &o);
+    // The stiffness was flagged before the run, at the key the user wrote, with the bound.
+    let err = String::from_utf8_lossy(&o.stderr);
+    let warning = "warning: contact.wheels[0].normal_stiffness_n_per_m: 1e12 N/m on body `ball` (10 kg) gives h·√(k/m) = 3.162";
+    assert!(err.contains(warning) && err.contains("2.828"), "{err}");
     std::fs::remove_dir_all(dir).unwrap();
 }
 
@@ -241,4 +245,65 @@ fn sigterm_ends_a_run_with_its_samples_an_interrupted_summary_and_exit_143() {
 #[test]
 fn sigint_ends_a_run_with_its_samples_an_interrupted_summary_and_exit_130() {
     assert_interrupted("INT", 130);
+}
+
+#[test]
+fn two_sources_of_one_column_are_an_error_at_check_time_naming_both() {
+    // A wheel named like the drivetrain component: both would write `audit.drivetrain.*`.
+    let dir = temp_dir("columns");
+    let text = edited_example(
+        "rover_on_sand.toml",
+        &[(
+            "template = \"sand_wheel\"\nbody = \"wheel_fl\"",
+            "template = \"sand_wheel\"\nname = \"drivetrain\"\nbody = \"wheel_fl\"",
+        )],
+    );
+    let o = run_scenario(&dir, &text, "check");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("`audit.drivetrain.port_w`"), "{err}");
+    assert!(
+        err.contains("component 1 `drivetrain`") && err.contains("component 5 `drivetrain`"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn names_that_would_break_a_column_are_refused_and_never_printed_raw() {
+    let dir = temp_dir("names");
+    let cases = [
+        (
+            "name = \"hinge\"",
+            "name = \"hin\\u001b[2Jge\"",
+            "joints[0].name",
+        ),
+        ("name = \"hinge\"", "name = \"a,b\"", "joints[0].name"),
+        ("name = \"hinge\"", "name = \"a.b\"", "joints[0].name"),
+        (
+            "name = \"bob\"",
+            "name = \"say \\\"hi\\\"\"",
+            "bodies[0].name",
+        ),
+        ("name = \"bob\"", "name = \"two\\nlines\"", "bodies[0].name"),
+        ("name = \"bob\"", "name = \"\"", "bodies[0].name"),
+    ];
+    for (from, to, field) in cases {
+        let text = edited_example("simple_pendulum.toml", &[(from, to)]);
+        let text = if field.starts_with("bodies") {
+            text.replace(
+                "child = \"bob\"",
+                &format!("child = {}", &to["name = ".len()..]),
+            )
+        } else {
+            text
+        };
+        let o = run_scenario(&dir, &text, "check");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{to}: {err}");
+        assert!(err.contains(field), "{to}: {err}");
+        let raw = err.trim_end_matches('\n');
+        assert!(!raw.chars().any(|c| c.is_control()), "{to}: {err:?}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
 }

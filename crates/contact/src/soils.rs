@@ -24,6 +24,8 @@ impl Soils {
                 context: path.clone(),
                 source,
             })?;
+            roverdyn_io::names::check_name(&soil.name, roverdyn_io::names::Dots::Allowed)
+                .map_err(|reason| ContactError::invalid(format!("{path}.name"), reason))?;
             if db.get(&soil.name).is_ok() || user.contains_key(&soil.name) {
                 return Err(ContactError::invalid(
                     format!("{path}.name"),

@@ -26,6 +26,7 @@ use roverdyn_geometry::contact::TrackingMethod;
 use roverdyn_geometry::shapes::WheelSurface;
 use roverdyn_geometry::spec::{ObstacleSpec, WheelShapeSpec};
 use roverdyn_geometry::wheel::Sphere;
+use roverdyn_io::names::{Dots, check_name};
 use roverdyn_multibody::{BodyId, Model};
 use roverdyn_spatial::Pose;
 use roverdyn_system::Component;
@@ -354,6 +355,8 @@ impl ContactSection {
         for (i, w) in self.wheels.iter().enumerate() {
             let path = format!("wheels[{i}]");
             let plan = w.plan(&path, model, self, &soils)?;
+            check_name(&plan.name, Dots::Forbidden)
+                .map_err(|reason| ContactError::invalid(format!("{path}.name"), reason))?;
             if plans.iter().any(|p| p.name == plan.name) {
                 return Err(ContactError::invalid(
                     format!("{path}.name"),

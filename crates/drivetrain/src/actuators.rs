@@ -349,6 +349,13 @@ fn actuator_outputs(name: &str, motor: &DcMotor, output_bond: BondId) -> Vec<(St
     ]
 }
 
+/// An actuator's name prefixes its elements and columns, so it follows the name rule without
+/// dots ([`roverdyn_io::names`]).
+fn actuator_name(path: &str, name: &str) -> Result<(), ComponentError> {
+    roverdyn_io::names::check_name(name, roverdyn_io::names::Dots::Forbidden)
+        .map_err(|reason| ComponentError::new(format!("{path}.name"), reason))
+}
+
 /// Adds every drive and steering actuator to `b`; errors name `drivetrain.drive[k].field`.
 pub(crate) fn expand(
     b: &mut BondGraphBuilder,
@@ -358,6 +365,7 @@ pub(crate) fn expand(
     let mut out = Expanded::default();
     for (k, d) in drives.iter().enumerate() {
         let path = format!("drivetrain.drive[{k}]");
+        actuator_name(&path, &d.name)?;
         let m = motor(&d.motor, &format!("{path}.motor"))?;
         let g = gearbox(&d.gearbox, &format!("{path}.gearbox"))?;
         let sp = setpoint(
@@ -394,6 +402,7 @@ pub(crate) fn expand(
     }
     for (k, s) in steers.iter().enumerate() {
         let path = format!("drivetrain.steer[{k}]");
+        actuator_name(&path, &s.name)?;
         let m = motor(&s.motor, &format!("{path}.motor"))?;
         let g = gearbox(&s.gearbox, &format!("{path}.gearbox"))?;
         let sp = setpoint(

@@ -3,6 +3,8 @@
 //! A reader never sees a half-written output: each file is written to a temporary sibling,
 //! flushed to disk and renamed over the target; on failure the temporary file is removed.
 
+pub mod names;
+
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};

@@ -39,6 +39,11 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// What looks unstable before the run starts ([`crate::stability`]); one message each.
+    pub fn warnings(&self) -> Vec<String> {
+        crate::stability::contact_step_warnings(&self.spec, &self.model)
+    }
+
     /// Fresh components for one run from the initial state (see [`ScenarioSpec::components`]).
     pub fn components(&self) -> Result<Vec<Box<dyn Component>>, ScenarioError> {
         self.spec.components(

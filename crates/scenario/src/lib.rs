@@ -106,6 +106,7 @@ mod error;
 pub mod raw;
 pub mod scene;
 mod spec;
+pub mod stability;
 mod templates;
 mod toml_error;
 mod validate;

@@ -11,6 +11,7 @@ use crate::raw::{RawBody, RawJoint, RawLoop, RawOutput, RawScenario, RawSimulati
 use crate::spec::{BodyEntry, InitialJointState, JointEntry, ScenarioSpec, SimSettings};
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
 use roverdyn_integrators::IntegratorKind;
+use roverdyn_io::names::{Dots, check_name};
 use roverdyn_multibody::{BodyId, JointKind, JointSpec, JointStop, LoopKind, LoopSpec};
 use roverdyn_spatial::{Pose, SpatialInertia, Twist};
 use std::collections::BTreeMap;
@@ -281,8 +282,8 @@ fn settings(
 fn unique_names<'a>(cx: &Cx<'_>, table: &str, names: impl Iterator<Item = &'a str>) -> Result<()> {
     let mut seen: BTreeMap<&str, usize> = BTreeMap::new();
     for (i, name) in names.enumerate() {
-        if name.trim().is_empty() {
-            return cx.err(format!("{table}[{i}].name"), "must not be empty");
+        if let Err(reason) = check_name(name, Dots::Forbidden) {
+            return cx.err(format!("{table}[{i}].name"), reason);
         }
         if let Some(first) = seen.insert(name, i) {
             return cx.err(

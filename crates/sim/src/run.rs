@@ -18,7 +18,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use crate::columns::{column_names, push_joint_values};
+use crate::columns::{DuplicateColumn, push_joint_values, unique_columns};
 use crate::output::OutputError;
 use crate::recorder::{Recorder, RunInfo, SampleRow, SeriesRecorder};
 use crate::state::{Audit, SimState};
@@ -102,6 +102,9 @@ pub enum SetupError {
         /// Why it is rejected.
         reason: String,
     },
+    /// Two output columns would share a name.
+    #[error("{0}")]
+    DuplicateColumn(#[from] DuplicateColumn),
     /// A recorder could not write its output (never the in-memory series).
     #[error("output: {0}")]
     Output(#[from] OutputError),
@@ -263,9 +266,7 @@ impl<'m> Simulation<'m> {
                 terrain: &state.terrain,
             },
         )?;
-        let mut columns = column_names(model);
-        columns.extend(sys.signal_names());
-        columns.extend(crate::columns::audit_column_names(sys.components()));
+        let columns = unique_columns(model, sys.components())?;
         let t_end = initial.t + settings.duration_s;
         let post = PostStep {
             ws: Workspace::new(model),

@@ -136,18 +136,6 @@ impl<'m> AssembledSystem<'m> {
         self.error.take()
     }
 
-    /// Output column names of the components' signals.
-    pub fn signal_names(&self) -> Vec<String> {
-        self.components
-            .iter()
-            .flat_map(|c| {
-                c.signal_names()
-                    .into_iter()
-                    .map(move |s| format!("{}.{s}", c.name()))
-            })
-            .collect()
-    }
-
     /// The rates at `(t, q, x)` with the discrete and terrain states fixed: the stages
     /// kinematics → contacts → component forces → dynamics.
     fn rates_at(

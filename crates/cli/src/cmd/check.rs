@@ -16,9 +16,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let scenario = load_scenario(args.scenario.as_deref())?;
     let model = &scenario.model;
     let s = &scenario.settings;
+    // Names of parts follow `roverdyn_io::names`; the scenario's title is free text.
     println!(
         "scenario ok: {}",
-        scenario.spec.name.as_deref().unwrap_or("(unnamed)")
+        roverdyn_io::names::printable(scenario.spec.name.as_deref().unwrap_or("(unnamed)"))
     );
     println!(
         "  {} bodies, {} joints, {} loops; nq = {}, nv = {}, loop constraint rows = {}",
@@ -120,6 +121,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         roverdyn_system::check_assembly(model, &components)
             .map_err(|e| super::Failure::BadInput.wrap(e))?;
     }
+    roverdyn_sim::columns::unique_columns(model, &components)
+        .map_err(|e| super::Failure::BadInput.wrap(e))?;
     if let Some(a) = &scenario.assembly {
         println!(
             "initial loop error: {:.3e} m / {:.3e} rad as written, {:.3e} m / {:.3e} rad after assembly",

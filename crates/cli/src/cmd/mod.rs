@@ -24,7 +24,11 @@ pub fn load_scenario(path: Option<&Path>) -> anyhow::Result<Scenario> {
         None => roverdyn_scenario::parse_spec(DEFAULT_SCENARIO.0, DEFAULT_SCENARIO.1)
             .and_then(|s| s.build()),
     };
-    loaded.map_err(|e| Failure::BadInput.wrap(e))
+    let scenario = loaded.map_err(|e| Failure::BadInput.wrap(e))?;
+    for w in scenario.warnings() {
+        eprintln!("warning: {}", roverdyn_io::names::printable(&w));
+    }
+    Ok(scenario)
 }
 
 /// The run settings of a scenario: its step, span, method and sampling, with the simulator's

@@ -1,0 +1,69 @@
+//! Warnings before a run about initial conditions that make the first steps unstable.
+//!
+//! A contact spring of stiffness k on a body of mass m is an oscillator of ω = √(k/m). An
+//! explicit method with a fixed step h is stable for it only while h·ω stays inside the
+//! method's stability interval on the imaginary axis: |h·ω| < 2 for semi-implicit (symplectic)
+//! Euler and < 2√2 ≈ 2.83 for classic RK4 (Hairer & Wanner, *Solving ODEs II*, §IV.2, the
+//! stability function R(iy) of RK4). The wheel's own body mass is the smallest mass the spring
+//! can move, so the bound is on the safe side: a wheel whose body is rigidly joined to a heavy
+//! chassis may be stable above it. The adaptive method chooses its own steps and is not checked.
+
+use roverdyn_integrators::IntegratorKind;
+use roverdyn_multibody::Model;
+
+use crate::spec::ScenarioSpec;
+
+/// The largest h·ω for which `kind` is stable on an undamped oscillator, or `None` when the
+/// method picks its own step.
+pub fn oscillator_step_bound(kind: IntegratorKind) -> Option<f64> {
+    match kind {
+        IntegratorKind::SemiImplicitEuler => Some(2.0),
+        IntegratorKind::Rk4 => Some(2.0 * std::f64::consts::SQRT_2),
+        IntegratorKind::Dopri5 => None,
+    }
+}
+
+/// One message per wheel whose normal contact spring is stiffer than the step can follow,
+/// naming the key (`contact.wheels[i].normal_stiffness_n_per_m`) and the bound used.
+pub fn contact_step_warnings(spec: &ScenarioSpec, model: &Model) -> Vec<String> {
+    let s = &spec.settings;
+    let Some(bound) = oscillator_step_bound(s.integrator) else {
+        return Vec::new();
+    };
+    let mut warnings = Vec::new();
+    for (i, w) in spec.contact.wheels.iter().enumerate() {
+        let (Some(k), Some(body)) = (w.normal_stiffness_n_per_m, model.body_by_name(&w.body))
+        else {
+            continue;
+        };
+        let m = model.body_inertia(body).mass();
+        let h_omega = s.dt_s * (k / m).sqrt();
+        if h_omega > bound {
+            warnings.push(format!(
+                "contact.wheels[{i}].normal_stiffness_n_per_m: {k:e} N/m on body `{}` ({m} kg) gives h·√(k/m) = {h_omega:.3} at dt_s = {:e} s, above the {bound:.3} within which {} is stable; the first steps will likely diverge (lower the stiffness or dt_s below {:.3e} s)",
+                w.body,
+                s.dt_s,
+                s.integrator,
+                bound * (m / k).sqrt()
+            ));
+        }
+    }
+    warnings
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rk4_bound_is_where_its_stability_function_leaves_the_unit_circle() {
+        // R(iy) = 1 − y²/2 + y⁴/24 + i(y − y³/6); |R(iy)|² = 1 − y⁶/72 + y⁸/576 = 1 at y² = 8.
+        let r2 = |y: f64| {
+            let re = 1.0 - y * y / 2.0 + y.powi(4) / 24.0;
+            let im = y - y.powi(3) / 6.0;
+            re * re + im * im
+        };
+        let b = oscillator_step_bound(IntegratorKind::Rk4).unwrap();
+        assert!(r2(b * (1.0 - 1e-6)) < 1.0 && r2(b * (1.0 + 1e-6)) > 1.0);
+    }
+}
