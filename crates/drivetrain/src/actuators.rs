@@ -356,6 +356,18 @@ fn actuator_name(path: &str, name: &str) -> Result<(), ComponentError> {
         .map_err(|reason| ComponentError::new(format!("{path}.name"), reason))
 }
 
+/// Controller gains are finite and ≥ 0; checked here so that the error names the table's key
+/// (`drivetrain.drive[2].speed_kp_v_s_per_rad`), not the controller block generated from it.
+fn gains(path: &str, keys: &[(&str, f64)]) -> Result<(), ComponentError> {
+    match keys.iter().find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
+        Some((key, v)) => Err(ComponentError::new(
+            format!("{path}.{key}"),
+            format!("must be finite and >= 0, got {v}"),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Adds every drive and steering actuator to `b`; errors name `drivetrain.drive[k].field`.
 pub(crate) fn expand(
     b: &mut BondGraphBuilder,
@@ -366,6 +378,13 @@ pub(crate) fn expand(
     for (k, d) in drives.iter().enumerate() {
         let path = format!("drivetrain.drive[{k}]");
         actuator_name(&path, &d.name)?;
+        gains(
+            &path,
+            &[
+                ("speed_kp_v_s_per_rad", d.speed_kp_v_s_per_rad),
+                ("speed_ki_v_per_rad", d.speed_ki_v_per_rad),
+            ],
+        )?;
         let m = motor(&d.motor, &format!("{path}.motor"))?;
         let g = gearbox(&d.gearbox, &format!("{path}.gearbox"))?;
         let sp = setpoint(
@@ -403,6 +422,14 @@ pub(crate) fn expand(
     for (k, s) in steers.iter().enumerate() {
         let path = format!("drivetrain.steer[{k}]");
         actuator_name(&path, &s.name)?;
+        gains(
+            &path,
+            &[
+                ("kp_v_per_rad", s.kp_v_per_rad),
+                ("ki_v_per_rad_s", s.ki_v_per_rad_s),
+                ("kd_v_s_per_rad", s.kd_v_s_per_rad),
+            ],
+        )?;
         let m = motor(&s.motor, &format!("{path}.motor"))?;
         let g = gearbox(&s.gearbox, &format!("{path}.gearbox"))?;
         let sp = setpoint(

@@ -233,6 +233,36 @@ impl ScenarioSpec {
             .map_or_else(|| "bodies".into(), |i| format!("bodies[{i}]"))
     }
 
+    /// Where a singular mass matrix at `joint` comes from: the body it moves, when that body
+    /// has neither mass nor inertia (what the user wrote wrong), else the joint.
+    fn singular_at(&self, joint: &str) -> (String, String) {
+        let child = self
+            .joints
+            .iter()
+            .find(|j| j.spec.name == joint)
+            .map(|j| j.spec.child.0)
+            .filter(|&i| i < self.bodies.len());
+        if let Some(i) = child {
+            let b = &self.bodies[i];
+            if b.inertia.mass() == 0.0 && b.inertia.inertia_com().iter().all(|x| *x == 0.0) {
+                return (
+                    format!("bodies[{i}].mass_kg"),
+                    format!(
+                        "body `{}` has neither mass nor inertia, so joint `{joint}` moves nothing and the mass matrix is singular (give it mass or rotational inertia)",
+                        b.name
+                    ),
+                );
+            }
+        }
+        (
+            self.joint_path(joint),
+            format!(
+                "the mass matrix is singular: the motion of joint `{joint}` moves no mass or inertia \
+                 (give the bodies it carries mass off its axis, or rotational inertia about it)"
+            ),
+        )
+    }
+
     fn joint_path(&self, name: &str) -> String {
         self.joints
             .iter()
@@ -300,13 +330,7 @@ impl ScenarioSpec {
                 format!("{}.{field}", self.item_path(item, name)),
                 reason.clone(),
             ),
-            BuildError::SingularMassMatrix { joint } => (
-                self.joint_path(joint),
-                format!(
-                    "the mass matrix is singular: the motion of joint `{joint}` moves no mass or inertia \
-                     (give the bodies it carries mass off its axis, or rotational inertia about it)"
-                ),
-            ),
+            BuildError::SingularMassMatrix { joint } => self.singular_at(joint),
         };
         self.error(path, reason)
     }

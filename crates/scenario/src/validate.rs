@@ -256,6 +256,14 @@ fn settings(
         Some(s) => positive(cx, "output.sample_interval_s", s)?,
         None => dt_s,
     };
+    if sample_interval_s > duration_s {
+        return cx.err(
+            "output.sample_interval_s",
+            format!(
+                "must not exceed simulation.duration_s = {duration_s}, got {sample_interval_s}"
+            ),
+        );
+    }
     if !integrator.is_adaptive() {
         // Output times land exactly on steps only if the interval is a whole number of steps.
         let ratio = sample_interval_s / dt_s;

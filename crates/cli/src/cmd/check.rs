@@ -119,10 +119,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             );
         }
         roverdyn_system::check_assembly(model, &components)
-            .map_err(|e| super::Failure::BadInput.wrap(e))?;
+            .map_err(|e| super::bad_assembly(args.scenario.as_deref(), e))?;
     }
     roverdyn_sim::columns::unique_columns(model, &components)
-        .map_err(|e| super::Failure::BadInput.wrap(e))?;
+        .map_err(|e| super::bad_assembly(args.scenario.as_deref(), e))?;
     if let Some(a) = &scenario.assembly {
         println!(
             "initial loop error: {:.3e} m / {:.3e} rad as written, {:.3e} m / {:.3e} rad after assembly",

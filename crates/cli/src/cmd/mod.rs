@@ -31,6 +31,16 @@ pub fn load_scenario(path: Option<&Path>) -> anyhow::Result<Scenario> {
     Ok(scenario)
 }
 
+/// An error found after the scenario was built (its assembly, its columns), as bad input with
+/// the scenario's file in front, like the scenario's own errors.
+pub fn bad_assembly(path: Option<&Path>, err: impl std::fmt::Display) -> anyhow::Error {
+    let file = path.map_or_else(
+        || DEFAULT_SCENARIO.0.to_string(),
+        |p| p.display().to_string(),
+    );
+    Failure::BadInput.wrap(anyhow::anyhow!("{file}: {err}"))
+}
+
 /// The run settings of a scenario: its step, span, method and sampling, with the simulator's
 /// defaults for the rest. The one place a scenario's settings become a run's.
 pub fn run_settings(s: &roverdyn_scenario::SimSettings) -> roverdyn_sim::RunSettings {

@@ -47,7 +47,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     // The folder is made and probed before the run, so an unwritable output fails at once.
     roverdyn_sim::output::ensure_writable_dir(&args.out).map_err(|e| Failure::Output.wrap(e))?;
     let mut sim = Simulation::new(model, components, initial_state, &run_settings)
-        .map_err(|e| Failure::BadInput.wrap(e))?;
+        .map_err(|e| super::bad_assembly(args.scenario.as_deref(), e))?;
     let signals = super::signals::StopSignals::install()?;
     sim.stop_on(signals.flag.clone());
     let mut csv = CsvRecorder::new(args.out.join("timeseries.csv"));
