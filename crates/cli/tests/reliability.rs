@@ -138,9 +138,11 @@ fn the_divergence_threshold_is_a_scenario_setting() {
 #[test]
 fn absurd_requested_work_is_refused_by_check_with_the_step_count() {
     let dir = temp_dir("absurd");
+    // 1e308 is refused as a number before any step count is formed from it.
     for (duration, steps) in [
-        ("1e308", "more than 1.798e308 steps"),
+        ("1e308", "1e308 is outside the range"),
         ("1e12", "1.000e15 steps"),
+        ("1e25", "1.000e28 steps"),
     ] {
         let text = edited_example(
             "simple_pendulum.toml",
@@ -304,6 +306,50 @@ fn names_that_would_break_a_column_are_refused_and_never_printed_raw() {
         assert!(err.contains(field), "{to}: {err}");
         let raw = err.trim_end_matches('\n');
         assert!(!raw.chars().any(|c| c.is_control()), "{to}: {err:?}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_number_beyond_any_physical_quantity_is_refused_at_the_key_written() {
+    // Before, 1e308 kg failed as a non-finite rate at t = 0 and a diagonal of 1e308 ran; a
+    // template's value is named at the template's key.
+    let dir = temp_dir("magnitude");
+    let cases = [
+        (
+            "simple_pendulum.toml",
+            "mass_kg = 1.0",
+            "mass_kg = 1e308",
+            "bodies[0].mass_kg",
+        ),
+        (
+            "simple_pendulum.toml",
+            "inertia_kg_m2 = [0, 0, 0]",
+            "inertia_kg_m2 = [1, 1e308, 1]",
+            "bodies[0].inertia_kg_m2[1]",
+        ),
+        (
+            "simple_pendulum.toml",
+            "mass_kg = 1.0",
+            "mass_kg = 1e-308",
+            "bodies[0].mass_kg",
+        ),
+        (
+            "rover_on_sand.toml",
+            "mass_kg = 1.0",
+            "mass_kg = 1e31",
+            "templates.body.wheel_disc.mass_kg",
+        ),
+    ];
+    for (example, from, to, field) in cases {
+        let text = edited_example(example, &[(from, to)]);
+        let o = run_scenario(&dir, &text, "check");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{to}: {err}");
+        assert!(
+            err.contains(&format!("{field}: ")) && err.contains("outside the range"),
+            "{to}: {err}"
+        );
     }
     std::fs::remove_dir_all(dir).unwrap();
 }

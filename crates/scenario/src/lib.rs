@@ -103,6 +103,7 @@
 
 mod build;
 mod error;
+pub mod magnitude;
 pub mod raw;
 pub mod scene;
 mod spec;
@@ -143,6 +144,7 @@ pub fn parse_spec(file: impl AsRef<Path>, text: &str) -> Result<ScenarioSpec, Sc
     let file = file.as_ref();
     let toml_err = |e: &toml::de::Error| toml_error::map_toml_error(file, text, e);
     let mut doc = toml::de::DeTable::parse(text).map_err(|e| toml_err(&e))?;
+    magnitude::check(file, text, doc.get_ref())?;
     let inherited = templates::expand(file, text, doc.get_mut())?;
     let raw = raw::RawScenario::deserialize(toml::de::Deserializer::from(doc))
         .map_err(|e| inherited.annotate(toml_err(&e)))?;

@@ -219,15 +219,11 @@ fn settings(
     }
     let steps = (duration_s / dt_s).ceil();
     if steps > SimSettings::MAX_STEPS {
-        let count = if steps.is_finite() {
-            format!("{steps:.3e}")
-        } else {
-            format!("more than {:.3e}", f64::MAX)
-        };
+        // Finite: both values are within `magnitude::MAX_MAGNITUDE` and `MIN_MAGNITUDE`.
         return cx.err(
             "simulation.duration_s",
             format!(
-                "{duration_s:e} s at dt_s = {dt_s:e} s would take {count} steps, more than the {:.0e} a run may take; shorten the run or lengthen the step",
+                "{duration_s:e} s at dt_s = {dt_s:e} s would take {steps:.3e} steps, more than the {:.0e} a run may take; shorten the run or lengthen the step",
                 SimSettings::MAX_STEPS
             ),
         );
