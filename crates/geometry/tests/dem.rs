@@ -293,3 +293,36 @@ fn initial_contact_over_a_dem_matches_the_analytic_terrain() {
         "{a:?} {b:?}"
     );
 }
+
+#[test]
+fn hostile_formulas_are_refused_without_overflowing_the_stack() {
+    use roverdyn_geometry::terrain::{MAX_FORMULA_CHARS, MAX_FORMULA_NESTING};
+    let deep_parens = format!("{}x{}", "(".repeat(100_000), ")".repeat(100_000));
+    let deep_signs = format!("{}x", "-".repeat(100_000));
+    let deep_powers = vec!["x"; 1000].join("^");
+    let deep_calls = format!("{}x{}", "sin(".repeat(1000), ")".repeat(1000));
+    let long_sum = vec!["x"; 5000].join("+");
+    for f in [
+        &deep_parens,
+        &deep_signs,
+        &deep_powers,
+        &deep_calls,
+        &long_sum,
+    ] {
+        let e = FormulaTerrain::parse(f).unwrap_err().to_string();
+        assert!(
+            e.contains("nested deeper") || e.contains("characters"),
+            "{e}"
+        );
+    }
+    // Right at the limits, formulas still parse and evaluate.
+    let n = MAX_FORMULA_NESTING - 1;
+    let nested = format!("{}x{}", "(".repeat(n), ")".repeat(n));
+    assert_eq!(FormulaTerrain::parse(&nested).unwrap().eval(0.5, 0.0), 0.5);
+    let terms = (MAX_FORMULA_CHARS + 1) / 2;
+    let sum = vec!["x"; terms].join("+");
+    assert_eq!(
+        FormulaTerrain::parse(&sum).unwrap().eval(1.0, 0.0),
+        terms as f64
+    );
+}

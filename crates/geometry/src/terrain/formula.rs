@@ -91,9 +91,19 @@ impl Expr {
     }
 }
 
+/// The deepest nesting of parentheses, signs, powers and calls a formula may have: the parser,
+/// the evaluation and the drop of the tree all recurse once per level, so a bound keeps a
+/// hostile formula from overflowing the stack. Formulas off a paper nest a handful of levels.
+pub const MAX_FORMULA_NESTING: usize = 64;
+
+/// The longest formula accepted, in characters. A chain of sums `x + x + …` builds a tree one
+/// level deeper per term, so the length bounds that depth as the nesting limit bounds the rest.
+pub const MAX_FORMULA_CHARS: usize = 2000;
+
 struct Parser<'a> {
     chars: Vec<char>,
     pos: usize,
+    depth: usize,
     _src: &'a str,
 }
 
@@ -109,6 +119,7 @@ impl<'a> Parser<'a> {
         Parser {
             chars: src.chars().collect(),
             pos: 0,
+            depth: 0,
             _src: src,
         }
     }
@@ -146,7 +157,22 @@ impl<'a> Parser<'a> {
         Ok(lhs)
     }
 
+    /// Every level of nesting passes through here (a paren's or call's expression, a sign, an
+    /// exponent), so this is where the depth is counted.
     fn unary(&mut self) -> Result<Expr, GeometryError> {
+        if self.depth >= MAX_FORMULA_NESTING {
+            return Err(err(
+                self.pos,
+                format!("nested deeper than {MAX_FORMULA_NESTING} levels"),
+            ));
+        }
+        self.depth += 1;
+        let e = self.signed();
+        self.depth -= 1;
+        e
+    }
+
+    fn signed(&mut self) -> Result<Expr, GeometryError> {
         match self.peek() {
             Some('-') => {
                 self.pos += 1;
@@ -301,6 +327,15 @@ pub struct FormulaTerrain {
 impl FormulaTerrain {
     /// Parses `formula`; errors name the 0-based character position.
     pub fn parse(formula: &str) -> Result<Self, GeometryError> {
+        let n = formula.chars().count();
+        if n > MAX_FORMULA_CHARS {
+            return Err(err(
+                MAX_FORMULA_CHARS,
+                format!(
+                    "the formula has {n} characters, more than the {MAX_FORMULA_CHARS} accepted"
+                ),
+            ));
+        }
         let mut p = Parser::new(formula);
         let expr = p.expr()?;
         if let Some(c) = p.peek() {

@@ -5,7 +5,7 @@ mod gaussian_hills;
 mod plane;
 mod sinusoid;
 
-pub use formula::FormulaTerrain;
+pub use formula::{FormulaTerrain, MAX_FORMULA_CHARS, MAX_FORMULA_NESTING};
 pub use gaussian_hills::{GaussianHill, GaussianHills};
 pub use plane::{InclinedPlane, Plane};
 pub use sinusoid::Sinusoid;
