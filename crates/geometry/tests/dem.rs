@@ -319,10 +319,63 @@ fn hostile_formulas_are_refused_without_overflowing_the_stack() {
     let n = MAX_FORMULA_NESTING - 1;
     let nested = format!("{}x{}", "(".repeat(n), ")".repeat(n));
     assert_eq!(FormulaTerrain::parse(&nested).unwrap().eval(0.5, 0.0), 0.5);
-    let terms = (MAX_FORMULA_CHARS + 1) / 2;
+    let terms = MAX_FORMULA_CHARS.div_ceil(2);
     let sum = vec!["x"; terms].join("+");
     assert_eq!(
         FormulaTerrain::parse(&sum).unwrap().eval(1.0, 0.0),
         terms as f64
     );
+}
+
+#[test]
+fn size_claims_and_file_kinds_are_checked_before_anything_is_read() {
+    use roverdyn_geometry::dem::{MAX_DEM_NODES, read_ascii_grid, read_png16};
+    let dir = std::env::temp_dir().join(format!("roverdyn-dem-claims-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let header = |nx: &str, ny: &str| {
+        format!("ncols {nx}\nnrows {ny}\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3 4\n")
+    };
+    // An overflowing product, a product above the limit, and one just above it: refused by
+    // the claim alone (the file holds four values), so nothing of that size is allocated.
+    let side = (MAX_DEM_NODES as f64).sqrt() as usize;
+    for (nx, ny) in [
+        ("1e300".to_string(), "1e300".to_string()),
+        ("4294967296".to_string(), "4294967296".to_string()),
+        (side.to_string(), (side + 1).to_string()),
+    ] {
+        let path = dir.join("claim.asc");
+        std::fs::write(&path, header(&nx, &ny)).unwrap();
+        let e = read_ascii_grid(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("claim.asc") && e.contains("more than the"),
+            "{e}"
+        );
+    }
+    // A device that never ends, and a folder, are not DEM files.
+    for path in [std::path::Path::new("/dev/zero"), dir.as_path()] {
+        let e = read_ascii_grid(path).unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{e}");
+        let e = read_png16(
+            path,
+            &roverdyn_geometry::dem::PngScaling {
+                spacing_m: 1.0,
+                height_scale_m: 1.0,
+                height_offset_m: 0.0,
+                origin_m: [0.0, 0.0],
+            },
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+    }
+    // A NaN among the values names the file and the node.
+    let path = dir.join("nan.asc");
+    let values: Vec<&str> = (0..16).map(|k| if k == 5 { "nan" } else { "0" }).collect();
+    std::fs::write(
+        &path,
+        header("4", "4").replace("1 2 3 4\n", &values.join(" ")),
+    )
+    .unwrap();
+    let e = read_ascii_grid(&path).unwrap_err().to_string();
+    assert!(e.contains("nan.asc") && e.contains("not finite"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -16,6 +16,7 @@ pub fn read_ascii_grid(path: &Path) -> Result<HeightGrid, GeometryError> {
         path: name.clone(),
         reason,
     };
+    super::limits::check_regular_file(path)?;
     let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
     let mut tokens = text.split_whitespace().peekable();
     let (mut ncols, mut nrows, mut cell) = (None, None, None);
@@ -58,7 +59,9 @@ pub fn read_ascii_grid(path: &Path) -> Result<HeightGrid, GeometryError> {
             "ncols/nrows must be positive integers, got {ncols} / {nrows}"
         )));
     }
+    // `as` saturates, so a claim beyond usize is refused by the node limit like any other.
     let (nx, ny) = (ncols as usize, nrows as usize);
+    let nodes = super::limits::checked_nodes(&name, nx, ny)?;
     let values: Vec<f64> = tokens
         .enumerate()
         .map(|(k, t)| {
@@ -66,10 +69,9 @@ pub fn read_ascii_grid(path: &Path) -> Result<HeightGrid, GeometryError> {
                 .map_err(|_| fail(format!("value {k} ('{t}') is not a number")))
         })
         .collect::<Result<_, _>>()?;
-    if values.len() != nx * ny {
+    if values.len() != nodes {
         return Err(fail(format!(
-            "expected {} = {nx} x {ny} values, found {}",
-            nx * ny,
+            "expected {nodes} = {nx} x {ny} values, found {}",
             values.len()
         )));
     }
@@ -82,7 +84,7 @@ pub fn read_ascii_grid(path: &Path) -> Result<HeightGrid, GeometryError> {
             k % nx
         )));
     }
-    let mut heights = Vec::with_capacity(nx * ny);
+    let mut heights = Vec::with_capacity(nodes);
     for j in 0..ny {
         let row = ny - 1 - j;
         heights.extend_from_slice(&values[row * nx..(row + 1) * nx]);

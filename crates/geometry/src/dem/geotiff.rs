@@ -19,6 +19,7 @@ pub fn read_geotiff(path: &Path) -> Result<HeightGrid, GeometryError> {
         path: name.clone(),
         reason,
     };
+    super::limits::check_regular_file(path)?;
     let file = File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
     let mut dec =
         Decoder::new(BufReader::new(file)).map_err(|e| fail(format!("not a TIFF: {e}")))?;
@@ -26,6 +27,7 @@ pub fn read_geotiff(path: &Path) -> Result<HeightGrid, GeometryError> {
         .dimensions()
         .map_err(|e| fail(format!("no dimensions: {e}")))?;
     let (w, h) = (w as usize, h as usize);
+    super::limits::checked_nodes(&name, w, h)?;
     let tag = |dec: &mut Decoder<_>, t: Tag| -> Result<Option<Vec<f64>>, GeometryError> {
         match dec.find_tag(t) {
             Ok(None) => Ok(None),

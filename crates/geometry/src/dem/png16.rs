@@ -26,11 +26,14 @@ pub fn read_png16(path: &Path, scaling: &PngScaling) -> Result<HeightGrid, Geome
         path: name.clone(),
         reason,
     };
+    super::limits::check_regular_file(path)?;
     let file = File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
     let decoder = png::Decoder::new(BufReader::new(file));
     let mut reader = decoder
         .read_info()
         .map_err(|e| fail(format!("not a readable PNG: {e}")))?;
+    let (w, h) = (reader.info().width as usize, reader.info().height as usize);
+    super::limits::checked_nodes(&name, w, h)?;
     let size = reader
         .output_buffer_size()
         .ok_or_else(|| fail("image too large".into()))?;
