@@ -353,3 +353,24 @@ fn a_number_beyond_any_physical_quantity_is_refused_at_the_key_written() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_wheel_that_starts_deep_in_the_ground_is_warned_about_before_the_run() {
+    // The ball's centre at (0.0684, 0, 0.05) m is (0.05 + 0.0684·tan 20°)·cos 20° = 0.0704 m
+    // from the 20° plane, so 0.2 − 0.0704 = 0.1296 m of its radius is inside the terrain.
+    let dir = temp_dir("deep");
+    let text = edited_example(
+        "ball_rolling_down_slope.toml",
+        &[(
+            "p0_m = [0.068372, 0.0, 0.187849]",
+            "p0_m = [0.068372, 0.0, 0.05]",
+        )],
+    );
+    let o = run_scenario(&dir, &text, "check");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("warning: contact.wheels[0]: wheel `ball_contact` starts 0.1296 m inside the terrain, more than 0.5 of its radius 0.2 m"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

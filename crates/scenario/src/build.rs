@@ -44,6 +44,12 @@ impl Scenario {
         crate::stability::contact_step_warnings(&self.spec, &self.model)
     }
 
+    /// What looks wrong in the first sample, given its `columns` and `row` (a wheel that starts
+    /// deep in the ground; [`crate::stability::initial_penetration_warnings`]).
+    pub fn start_warnings(&self, columns: &[String], row: &[f64]) -> Vec<String> {
+        crate::stability::initial_penetration_warnings(&self.spec, columns, row)
+    }
+
     /// Fresh components for one run from the initial state (see [`ScenarioSpec::components`]).
     pub fn components(&self) -> Result<Vec<Box<dyn Component>>, ScenarioError> {
         self.spec.components(

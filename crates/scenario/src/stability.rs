@@ -51,6 +51,43 @@ pub fn contact_step_warnings(spec: &ScenarioSpec, model: &Model) -> Vec<String> 
     warnings
 }
 
+/// The share of its radius a wheel may start inside the terrain or an obstacle before it is
+/// flagged: a wheel resting under load sinks a few per cent of it; half is a misplaced body.
+pub const MAX_INITIAL_PENETRATION_SHARE: f64 = 0.5;
+
+/// One message per wheel that starts deeper than [`MAX_INITIAL_PENETRATION_SHARE`] of its
+/// radius inside the terrain or an obstacle, read from the `<wheel>.<surface>.penetration_m`
+/// columns of the first sample (`columns`, `row`), naming the wheel's table.
+pub fn initial_penetration_warnings(
+    spec: &ScenarioSpec,
+    columns: &[String],
+    row: &[f64],
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    for (i, w) in spec.contact.wheels.iter().enumerate() {
+        let name = w
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("{}_contact", w.body));
+        let prefix = format!("{name}.");
+        let deepest = columns
+            .iter()
+            .zip(row)
+            .filter(|(c, _)| c.starts_with(&prefix) && c.ends_with(".penetration_m"))
+            .max_by(|a, b| a.1.total_cmp(b.1));
+        if let Some((column, &depth)) = deepest
+            && depth > MAX_INITIAL_PENETRATION_SHARE * w.radius_m
+        {
+            let surface = &column[prefix.len()..column.len() - ".penetration_m".len()];
+            warnings.push(format!(
+                "contact.wheels[{i}]: wheel `{name}` starts {depth:.4} m inside the {surface}, more than {MAX_INITIAL_PENETRATION_SHARE} of its radius {} m; check the initial position of body `{}`",
+                w.radius_m, w.body
+            ));
+        }
+    }
+    warnings
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -311,6 +311,16 @@ impl<'m> Simulation<'m> {
         &self.columns
     }
 
+    /// The row the first sample will record, in [`Simulation::columns`] order, measured on the
+    /// initial state for checks before the run (a wheel that starts deep in the ground). It
+    /// reads the state only; the run is the same with or without it.
+    pub fn initial_row(&mut self) -> Vec<f64> {
+        self.post_kinematics();
+        let s = self.measure();
+        self.fill_row(&s, 0.0);
+        self.post.row.clone()
+    }
+
     /// The current state.
     pub fn state(&self) -> &SimState {
         &self.state

@@ -123,6 +123,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     roverdyn_sim::columns::unique_columns(model, &components)
         .map_err(|e| super::bad_assembly(args.scenario.as_deref(), e))?;
+    let mut sim = roverdyn_sim::Simulation::new(
+        model,
+        components,
+        &scenario.initial_state,
+        &super::run_settings(s),
+    )
+    .map_err(|e| super::bad_assembly(args.scenario.as_deref(), e))?;
+    super::warn_about_start(&scenario, &mut sim);
     if let Some(a) = &scenario.assembly {
         println!(
             "initial loop error: {:.3e} m / {:.3e} rad as written, {:.3e} m / {:.3e} rad after assembly",

@@ -41,6 +41,14 @@ pub fn bad_assembly(path: Option<&Path>, err: impl std::fmt::Display) -> anyhow:
     Failure::BadInput.wrap(anyhow::anyhow!("{file}: {err}"))
 }
 
+/// Prints the warnings about the first sample of `sim` (a wheel deep in the ground).
+pub fn warn_about_start(scenario: &Scenario, sim: &mut roverdyn_sim::Simulation<'_>) {
+    let row = sim.initial_row();
+    for w in scenario.start_warnings(sim.columns(), &row) {
+        eprintln!("warning: {}", roverdyn_io::names::printable(&w));
+    }
+}
+
 /// The run settings of a scenario: its step, span, method and sampling, with the simulator's
 /// defaults for the rest. The one place a scenario's settings become a run's.
 pub fn run_settings(s: &roverdyn_scenario::SimSettings) -> roverdyn_sim::RunSettings {

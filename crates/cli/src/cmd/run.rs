@@ -48,6 +48,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     roverdyn_sim::output::ensure_writable_dir(&args.out).map_err(|e| Failure::Output.wrap(e))?;
     let mut sim = Simulation::new(model, components, initial_state, &run_settings)
         .map_err(|e| super::bad_assembly(args.scenario.as_deref(), e))?;
+    super::warn_about_start(&scenario, &mut sim);
     let signals = super::signals::StopSignals::install()?;
     sim.stop_on(signals.flag.clone());
     let mut csv = CsvRecorder::new(args.out.join("timeseries.csv"));
