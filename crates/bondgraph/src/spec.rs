@@ -490,7 +490,7 @@ fn exactly_one<T>(options: Vec<(&str, Option<T>)>) -> Result<(String, T), String
     if given.len() != 1 {
         return Err(format!(
             "needs exactly one of {}, got {}",
-            names.join(", "),
+            roverdyn_io::names::list(&names),
             given.len()
         ));
     }
@@ -733,7 +733,7 @@ fn storage_law(
         names.extend(["law", mat_name]);
         return Err(format!(
             "needs exactly one of {}, got {n_given}",
-            names.join(", ")
+            roverdyn_io::names::list(&names)
         ));
     }
     if let Some(rows) = mat {

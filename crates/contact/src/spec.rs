@@ -234,7 +234,7 @@ impl WheelSpec {
                 format!(
                     "unknown body `{}`; known bodies: {}",
                     self.body,
-                    body_names(model).join(", ")
+                    roverdyn_io::names::list(&body_names(model))
                 ),
             ));
         }

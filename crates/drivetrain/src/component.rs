@@ -256,7 +256,7 @@ fn link(
             format!("{path}.port"),
             format!(
                 "no element '{port_name}' in the bond graph (its ports: {})",
-                ports.join(", ")
+                roverdyn_io::names::list(&ports)
             ),
         )
     })?;
@@ -268,7 +268,7 @@ fn link(
                 format!(
                     "element '{port_name}' is a {}, not a port (its ports: {})",
                     other.label(),
-                    ports.join(", ")
+                    roverdyn_io::names::list(&ports)
                 ),
             ));
         }
@@ -289,7 +289,7 @@ fn link(
             format!("{path}.joint"),
             format!(
                 "no joint '{joint}' in the mechanism (its joints: {})",
-                joints.join(", ")
+                roverdyn_io::names::list(&joints)
             ),
         )
     })?;

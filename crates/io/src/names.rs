@@ -75,6 +75,24 @@ fn escaped(text: &str, keep_line_breaks: bool) -> String {
     out
 }
 
+/// How many names a message lists before it says how many more there are.
+pub const LISTED_NAMES: usize = 8;
+
+/// `names` joined by commas for a message: all of them if there are at most [`LISTED_NAMES`],
+/// else the first few and a count, so a model with thousands of parts keeps its errors short.
+pub fn list<S: AsRef<str>>(names: &[S]) -> String {
+    let shown: Vec<&str> = names
+        .iter()
+        .take(LISTED_NAMES)
+        .map(|n| n.as_ref())
+        .collect();
+    let mut text = shown.join(", ");
+    if names.len() > LISTED_NAMES {
+        text.push_str(&format!(" and {} more", names.len() - LISTED_NAMES));
+    }
+    text
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -115,5 +133,13 @@ mod tests {
                 .unwrap_err()
                 .contains("\\u{1b}")
         );
+    }
+
+    #[test]
+    fn long_lists_show_the_first_names_and_a_count() {
+        let names: Vec<String> = (0..5000).map(|i| format!("body_{i}")).collect();
+        let text = list(&names);
+        assert!(text.starts_with("body_0, body_1,") && text.ends_with("body_7 and 4992 more"));
+        assert_eq!(list(&["a", "b"]), "a, b");
     }
 }

@@ -181,7 +181,7 @@ fn library<'i>(
                 format!(
                     "unknown template kind `{}`; expected one of {}",
                     kind_key.get_ref(),
-                    known.join(", ")
+                    roverdyn_io::names::list(&known)
                 ),
                 kind_key.span(),
             ));
@@ -291,7 +291,7 @@ fn unknown_template<V>(
     let known = if names.is_empty() {
         format!("the file has no [templates.{kind}.NAME] tables")
     } else {
-        format!("defined: {}", names.join(", "))
+        format!("defined: {}", roverdyn_io::names::list(&names))
     };
     cx.err(
         at,

@@ -531,7 +531,7 @@ fn resolve(cx: &Cx<'_>, path: &str, name: &str, names: &BTreeMap<&str, usize>) -
                 path,
                 format!(
                     "no body named `{name}`; the bodies are {} (and `{WORLD}`)",
-                    known.join(", ")
+                    roverdyn_io::names::list(&known)
                 ),
             )
         },
