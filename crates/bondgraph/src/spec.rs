@@ -376,7 +376,7 @@ impl Names {
 
 /// Reads and validates a bond-graph file.
 pub fn load(path: &Path) -> Result<BondGraph, SpecError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SpecError::Io {
+    let text = roverdyn_io::read_input_text(path).map_err(|e| SpecError::Io {
         path: path.display().to_string(),
         reason: e.to_string(),
     })?;

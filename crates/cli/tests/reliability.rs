@@ -374,3 +374,17 @@ fn a_wheel_that_starts_deep_in_the_ground_is_warned_about_before_the_run() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_device_given_as_a_scenario_is_refused_instead_of_read_forever() {
+    let o = Command::new(env!("CARGO_BIN_EXE_roverdyn"))
+        .args(["check", "/dev/zero"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("/dev/zero") && err.contains("not a regular file"),
+        "{err}"
+    );
+}

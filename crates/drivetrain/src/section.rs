@@ -121,7 +121,7 @@ pub fn parse_drivetrain(text: &str) -> Result<DrivetrainSpec, ComponentError> {
 
 /// Reads a file holding a `[drivetrain]` section; see [`parse_drivetrain`].
 pub fn load_drivetrain_file(path: &Path) -> Result<DrivetrainSpec, ComponentError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = roverdyn_io::read_input_text(path).map_err(|e| {
         ComponentError::new(SECTION, format!("cannot read {}: {e}", path.display()))
     })?;
     parse_drivetrain(&text)

@@ -63,6 +63,29 @@ pub fn ensure_dir(dir: &Path) -> Result<(), OutputError> {
     })
 }
 
+/// The largest text input read (a scenario, a soil or bond-graph file): 64 MiB, far more than
+/// any such file needs.
+pub const MAX_INPUT_TEXT_BYTES: u64 = 64 << 20;
+
+/// Reads the text input `path`, refusing anything but a regular file of at most
+/// [`MAX_INPUT_TEXT_BYTES`] first, so a device (`/dev/zero`), a pipe or a huge file given as an
+/// input is an error instead of a hang or an exhausted memory.
+pub fn read_input_text(path: &Path) -> io::Result<String> {
+    let meta = fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(io::Error::other(
+            "not a regular file (a device, pipe or folder)",
+        ));
+    }
+    if meta.len() > MAX_INPUT_TEXT_BYTES {
+        return Err(io::Error::other(format!(
+            "{} bytes, more than the {MAX_INPUT_TEXT_BYTES} an input file may have",
+            meta.len()
+        )));
+    }
+    fs::read_to_string(path)
+}
+
 /// Creates the folder `dir` if needed and checks that a file can be created in it, so a run
 /// whose outputs could not be written fails before it starts.
 pub fn ensure_writable_dir(dir: &Path) -> Result<(), OutputError> {
@@ -79,6 +102,14 @@ pub fn ensure_writable_dir(dir: &Path) -> Result<(), OutputError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn devices_and_folders_are_not_read_as_inputs() {
+        for path in ["/dev/zero", "/tmp"] {
+            let e = read_input_text(Path::new(path)).unwrap_err().to_string();
+            assert!(e.contains("not a regular file"), "{path}: {e}");
+        }
+    }
 
     #[test]
     fn a_folder_where_no_file_can_be_made_is_refused_before_the_run() {

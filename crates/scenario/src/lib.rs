@@ -130,7 +130,7 @@ pub fn load(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
 /// Reads and validates the scenario in `path` without building the model.
 pub fn load_spec(path: impl AsRef<Path>) -> Result<ScenarioSpec, ScenarioError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path)
+    let text = roverdyn_io::read_input_text(path)
         .map_err(|e| ScenarioError::new(path, "", format!("cannot read the file: {e}")))?;
     parse_spec(path, &text)
 }

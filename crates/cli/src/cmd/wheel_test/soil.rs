@@ -8,7 +8,7 @@ use roverdyn_terramechanics::{Soil, SoilDatabase, SoilSpec};
 pub(super) fn resolve_soil(args: &Args) -> anyhow::Result<Soil> {
     let mut db = SoilDatabase::built_in()?;
     if let Some(path) = &args.soil_file {
-        let text = std::fs::read_to_string(path)
+        let text = roverdyn_io::read_input_text(path)
             .with_context(|| format!("--soil-file {}", path.display()))?;
         db.add_toml(&path.display().to_string(), &text)?;
     }
