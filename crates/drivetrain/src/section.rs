@@ -155,7 +155,8 @@ pub fn build_component(
         model,
         &connections,
         &format!("{SECTION}.connect"),
-    )?;
+    )
+    .map_err(|e| spec.at_actuator(e))?;
     for (name, probe) in expanded.outputs {
         c = c
             .with_output(name, probe)
@@ -172,6 +173,36 @@ pub fn build_component(
 }
 
 impl DrivetrainSpec {
+    /// `err` with the path of a generated connection (`drivetrain.connect[i]`, `i` past the
+    /// written ones) replaced by the actuator table it came from (`drivetrain.drive[k].joint`;
+    /// its port is named after the actuator, so a port error points at `.name`).
+    fn at_actuator(&self, err: ComponentError) -> ComponentError {
+        let prefix = format!("{SECTION}.connect[");
+        let Some(rest) = err.path.strip_prefix(&prefix) else {
+            return err;
+        };
+        let Some((index, field)) = rest.split_once(']') else {
+            return err;
+        };
+        let Some(k) = index
+            .parse::<usize>()
+            .ok()
+            .and_then(|i| i.checked_sub(self.connect.len()))
+        else {
+            return err;
+        };
+        let (table, k) = if k < self.drive.len() {
+            ("drive", k)
+        } else {
+            ("steer", k - self.drive.len())
+        };
+        let field = if field == ".port" { ".name" } else { field };
+        ComponentError {
+            path: format!("{SECTION}.{table}[{k}]{field}"),
+            ..err
+        }
+    }
+
     /// The section's bond graph, validated (e.g. for `roverdyn graph` to draw it), with errors
     /// under `drivetrain.` (`drivetrain.element[3] 'Ra' (R): …`).
     pub fn graph(&self) -> Result<BondGraph, ComponentError> {
