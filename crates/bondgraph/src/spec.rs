@@ -376,7 +376,7 @@ impl Names {
 
 /// Reads and validates a bond-graph file.
 pub fn load(path: &Path) -> Result<BondGraph, SpecError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SpecError::Io {
+    let text = roverdyn_io::read_input_text(path).map_err(|e| SpecError::Io {
         path: path.display().to_string(),
         reason: e.to_string(),
     })?;
@@ -490,7 +490,7 @@ fn exactly_one<T>(options: Vec<(&str, Option<T>)>) -> Result<(String, T), String
     if given.len() != 1 {
         return Err(format!(
             "needs exactly one of {}, got {}",
-            names.join(", "),
+            roverdyn_io::names::list(&names),
             given.len()
         ));
     }
@@ -733,7 +733,7 @@ fn storage_law(
         names.extend(["law", mat_name]);
         return Err(format!(
             "needs exactly one of {}, got {n_given}",
-            names.join(", ")
+            roverdyn_io::names::list(&names)
         ));
     }
     if let Some(rows) = mat {

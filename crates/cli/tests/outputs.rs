@@ -159,3 +159,40 @@ fn plot_draws_recorded_signals_and_names_a_missing_column() {
     );
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+#[test]
+fn set_overrides_a_key_of_the_run_and_a_bad_one_is_bad_input() {
+    let (out, _) = run_into(
+        "examples/simple_pendulum.toml",
+        "set",
+        &[
+            "--set",
+            "simulation.duration_s=0.5",
+            "--set",
+            "output.sample_interval_s=0.1",
+        ],
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["simulated_time_s"].as_f64().unwrap(), 0.5);
+    let (_, rows) = csv_columns(&out.join("timeseries.csv"));
+    assert_eq!(rows.len(), 6, "samples at 0, 0.1, …, 0.5");
+    std::fs::remove_dir_all(&out).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_roverdyn"))
+        .args([
+            "check",
+            repo()
+                .join("examples/simple_pendulum.toml")
+                .to_str()
+                .unwrap(),
+        ])
+        .args(["--set", "simulation.dt_s=-1"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("simulation.dt_s") && e.contains("--set simulation.dt_s=-1"),
+        "{e}"
+    );
+}

@@ -349,6 +349,25 @@ fn actuator_outputs(name: &str, motor: &DcMotor, output_bond: BondId) -> Vec<(St
     ]
 }
 
+/// An actuator's name prefixes its elements and columns, so it follows the name rule without
+/// dots ([`roverdyn_io::names`]).
+fn actuator_name(path: &str, name: &str) -> Result<(), ComponentError> {
+    roverdyn_io::names::check_name(name, roverdyn_io::names::Dots::Forbidden)
+        .map_err(|reason| ComponentError::new(format!("{path}.name"), reason))
+}
+
+/// Controller gains are finite and ≥ 0; checked here so that the error names the table's key
+/// (`drivetrain.drive[2].speed_kp_v_s_per_rad`), not the controller block generated from it.
+fn gains(path: &str, keys: &[(&str, f64)]) -> Result<(), ComponentError> {
+    match keys.iter().find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
+        Some((key, v)) => Err(ComponentError::new(
+            format!("{path}.{key}"),
+            format!("must be finite and >= 0, got {v}"),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Adds every drive and steering actuator to `b`; errors name `drivetrain.drive[k].field`.
 pub(crate) fn expand(
     b: &mut BondGraphBuilder,
@@ -358,6 +377,14 @@ pub(crate) fn expand(
     let mut out = Expanded::default();
     for (k, d) in drives.iter().enumerate() {
         let path = format!("drivetrain.drive[{k}]");
+        actuator_name(&path, &d.name)?;
+        gains(
+            &path,
+            &[
+                ("speed_kp_v_s_per_rad", d.speed_kp_v_s_per_rad),
+                ("speed_ki_v_per_rad", d.speed_ki_v_per_rad),
+            ],
+        )?;
         let m = motor(&d.motor, &format!("{path}.motor"))?;
         let g = gearbox(&d.gearbox, &format!("{path}.gearbox"))?;
         let sp = setpoint(
@@ -394,6 +421,15 @@ pub(crate) fn expand(
     }
     for (k, s) in steers.iter().enumerate() {
         let path = format!("drivetrain.steer[{k}]");
+        actuator_name(&path, &s.name)?;
+        gains(
+            &path,
+            &[
+                ("kp_v_per_rad", s.kp_v_per_rad),
+                ("ki_v_per_rad_s", s.ki_v_per_rad_s),
+                ("kd_v_s_per_rad", s.kd_v_s_per_rad),
+            ],
+        )?;
         let m = motor(&s.motor, &format!("{path}.motor"))?;
         let g = gearbox(&s.gearbox, &format!("{path}.gearbox"))?;
         let sp = setpoint(

@@ -106,6 +106,13 @@ impl JointServo {
                 ),
             ));
         }
+        let name = spec
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("{}_servo", spec.joint));
+        // The name prefixes the servo's columns (`roverdyn_io::names`).
+        roverdyn_io::names::check_name(&name, roverdyn_io::names::Dots::Forbidden)
+            .map_err(|reason| err("name", reason))?;
         let g = spec.gain_n_m_s_per_rad;
         if !(g.is_finite() && g > 0.0) {
             return Err(err("gain_n_m_s_per_rad", format!("must be > 0, got {g}")));
@@ -140,10 +147,7 @@ impl JointServo {
             }
         };
         Ok(Self {
-            name: spec
-                .name
-                .clone()
-                .unwrap_or_else(|| format!("{}_servo", spec.joint)),
+            name,
             joint: spec.joint.clone(),
             dof: joint.v_offset,
             gain: g,

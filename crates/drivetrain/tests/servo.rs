@@ -126,6 +126,10 @@ fn bad_servo_tables_are_errors_at_their_field() {
             "servos[0].speed_rad_per_s",
         ),
         (
+            "name = \"a,b\"\njoint = \"spin\"\ngain_n_m_s_per_rad = 1.0\nspeed_rad_per_s = 1.0",
+            "servos[0].name",
+        ),
+        (
             "joint = \"spin\"\ngain_n_m_s_per_rad = 1.0\nspeed_rad_per_s = 1.0\nspeed_schedule = { time_s = [0.0], rad_per_s = [1.0] }",
             "servos[0].speed_schedule",
         ),

@@ -17,6 +17,7 @@
 //! dt_s = 1e-3                          # fixed step, or the largest adaptive step
 //! integrator = "rk4"                   # "semi-implicit-euler" | "rk4" | "dopri5"
 //! # rtol = 1e-6, atol = 1e-9           # dopri5 only
+//! # max_relative_energy_residual = 0.1 # diverged when |energy residual| > this × energy scale
 //!
 //! [output]
 //! sample_interval_s = 0.01             # default dt_s; a whole multiple of dt_s for fixed steps
@@ -102,10 +103,12 @@
 
 mod build;
 mod error;
+pub mod magnitude;
 pub mod overrides;
 pub mod raw;
 pub mod scene;
 mod spec;
+pub mod stability;
 mod templates;
 mod toml_error;
 mod validate;
@@ -128,10 +131,18 @@ pub fn load(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
 
 /// Reads and validates the scenario in `path` without building the model.
 pub fn load_spec(path: impl AsRef<Path>) -> Result<ScenarioSpec, ScenarioError> {
+    load_spec_with(path, &[])
+}
+
+/// [`load_spec`] with command-line overrides of keys ([`overrides`]).
+pub fn load_spec_with(
+    path: impl AsRef<Path>,
+    overrides: &[Override],
+) -> Result<ScenarioSpec, ScenarioError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path)
+    let text = roverdyn_io::read_input_text(path)
         .map_err(|e| ScenarioError::new(path, "", format!("cannot read the file: {e}")))?;
-    parse_spec(path, &text)
+    parse_spec_with(path, &text, overrides)
 }
 
 /// Validates scenario text; `file` is only used in error messages.
@@ -154,6 +165,7 @@ pub fn parse_spec_with(
     let mut doc = toml::de::DeTable::parse(text).map_err(|e| toml_err(&e))?;
     overrides::apply(file, doc.get_mut(), text.len(), overrides)?;
     let noted = |e| overrides::annotate(overrides, e);
+    magnitude::check(file, text, doc.get_ref()).map_err(noted)?;
     let inherited = templates::expand(file, text, doc.get_mut()).map_err(noted)?;
     let raw = raw::RawScenario::deserialize(toml::de::Deserializer::from(doc))
         .map_err(|e| noted(inherited.annotate(toml_err(&e))))?;

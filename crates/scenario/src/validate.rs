@@ -11,6 +11,7 @@ use crate::raw::{RawBody, RawJoint, RawLoop, RawOutput, RawScenario, RawSimulati
 use crate::spec::{BodyEntry, InitialJointState, JointEntry, ScenarioSpec, SimSettings};
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
 use roverdyn_integrators::IntegratorKind;
+use roverdyn_io::names::{Dots, check_name};
 use roverdyn_multibody::{BodyId, JointKind, JointSpec, JointStop, LoopKind, LoopSpec};
 use roverdyn_spatial::{Pose, SpatialInertia, Twist};
 use std::collections::BTreeMap;
@@ -217,6 +218,17 @@ fn settings(
             format!("must not exceed duration_s = {duration_s}, got {dt_s}"),
         );
     }
+    let steps = (duration_s / dt_s).ceil();
+    if steps > SimSettings::MAX_STEPS {
+        // Finite: both values are within `magnitude::MAX_MAGNITUDE` and `MIN_MAGNITUDE`.
+        return cx.err(
+            "simulation.duration_s",
+            format!(
+                "{duration_s:e} s at dt_s = {dt_s:e} s would take {steps:.3e} steps, more than the {:.0e} a run may take; shorten the run or lengthen the step",
+                SimSettings::MAX_STEPS
+            ),
+        );
+    }
     let integrator: IntegratorKind = match sim.integrator.parse() {
         Ok(k) => k,
         Err(e) => return cx.err("simulation.integrator", e.to_string()),
@@ -233,10 +245,22 @@ fn settings(
     };
     let rtol = tolerance("rtol", sim.rtol, SimSettings::DEFAULT_RTOL)?;
     let atol = tolerance("atol", sim.atol, SimSettings::DEFAULT_ATOL)?;
+    let max_relative_energy_residual = match sim.max_relative_energy_residual {
+        Some(x) => positive(cx, "simulation.max_relative_energy_residual", x)?,
+        None => SimSettings::DEFAULT_MAX_RELATIVE_ENERGY_RESIDUAL,
+    };
     let sample_interval_s = match out.and_then(|o| o.sample_interval_s) {
         Some(s) => positive(cx, "output.sample_interval_s", s)?,
         None => dt_s,
     };
+    if sample_interval_s > duration_s {
+        return cx.err(
+            "output.sample_interval_s",
+            format!(
+                "must not exceed simulation.duration_s = {duration_s}, got {sample_interval_s}"
+            ),
+        );
+    }
     if !integrator.is_adaptive() {
         // Output times land exactly on steps only if the interval is a whole number of steps.
         let ratio = sample_interval_s / dt_s;
@@ -254,6 +278,7 @@ fn settings(
         rtol,
         atol,
         sample_interval_s,
+        max_relative_energy_residual,
     })
 }
 
@@ -262,8 +287,8 @@ fn settings(
 fn unique_names<'a>(cx: &Cx<'_>, table: &str, names: impl Iterator<Item = &'a str>) -> Result<()> {
     let mut seen: BTreeMap<&str, usize> = BTreeMap::new();
     for (i, name) in names.enumerate() {
-        if name.trim().is_empty() {
-            return cx.err(format!("{table}[{i}].name"), "must not be empty");
+        if let Err(reason) = check_name(name, Dots::Forbidden) {
+            return cx.err(format!("{table}[{i}].name"), reason);
         }
         if let Some(first) = seen.insert(name, i) {
             return cx.err(
@@ -507,7 +532,7 @@ fn resolve(cx: &Cx<'_>, path: &str, name: &str, names: &BTreeMap<&str, usize>) -
                 path,
                 format!(
                     "no body named `{name}`; the bodies are {} (and `{WORLD}`)",
-                    known.join(", ")
+                    roverdyn_io::names::list(&known)
                 ),
             )
         },

@@ -4,21 +4,26 @@ use roverdyn_multibody::{JointKind, LoopKind};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use super::load_scenario;
+use super::load_scenario_with;
 
 #[derive(clap::Args)]
 pub struct Args {
     /// Scenario file (TOML). Without it, the built-in default scenario is checked.
     scenario: Option<PathBuf>,
+    /// Override a scenario key, validated like the file: `--set simulation.dt_s=5e-4`,
+    /// `--set contact.wheels[2].radius_m=0.15` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let scenario = load_scenario(args.scenario.as_deref())?;
+    let scenario = load_scenario_with(args.scenario.as_deref(), &args.set)?;
     let model = &scenario.model;
     let s = &scenario.settings;
+    // Names of parts follow `roverdyn_io::names`; the scenario's title is free text.
     println!(
         "scenario ok: {}",
-        scenario.spec.name.as_deref().unwrap_or("(unnamed)")
+        roverdyn_io::names::printable(scenario.spec.name.as_deref().unwrap_or("(unnamed)"))
     );
     println!(
         "  {} bodies, {} joints, {} loops; nq = {}, nv = {}, loop constraint rows = {}",
@@ -118,8 +123,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             );
         }
         roverdyn_system::check_assembly(model, &components)
-            .map_err(|e| super::Failure::BadInput.wrap(e))?;
+            .map_err(|e| super::bad_assembly(args.scenario.as_deref(), e))?;
     }
+    roverdyn_sim::columns::unique_columns(model, &components)
+        .map_err(|e| super::bad_assembly(args.scenario.as_deref(), e))?;
+    let mut sim = roverdyn_sim::Simulation::new(
+        model,
+        components,
+        &scenario.initial_state,
+        &super::run_settings(s),
+    )
+    .map_err(|e| super::bad_assembly(args.scenario.as_deref(), e))?;
+    super::warn_about_start(&scenario, &mut sim);
     if let Some(a) = &scenario.assembly {
         println!(
             "initial loop error: {:.3e} m / {:.3e} rad as written, {:.3e} m / {:.3e} rad after assembly",
