@@ -57,4 +57,22 @@ mod tests {
             last = r;
         }
     }
+
+    #[test]
+    fn bekker_bulldozing_by_hand() {
+        // D = 0.5 m, b = 0.2 m, z = 0.03 m, c = 1040 Pa, φ = 28°, γ = 1600 × 9.81 N/m³,
+        // worked from the restated formula in the doc comment alone:
+        // Nq = e^(π tan φ) tan²(59°) = 14.7199, Nc = (Nq − 1) cot φ = 25.8033 and
+        // Nγ = 2 (Nq + 1) tan φ = 16.7168 (Das, Principles of Foundation Engineering, Table
+        // 3.3, at 28°: 14.72, 25.80, 16.72); Kc = (Nc − tan φ) cos² φ = 19.7017,
+        // Kγ = (2 Nγ / tan φ + 1) cos² φ = 49.8002; α = acos(1 − 2z/D) = 0.494934 rad,
+        // l0 = z tan²(31°) = 0.0108310 m; the front term is 383.6997 N and the three l0 terms
+        // add 0.2124 N: Rb = 383.9121 N. Evaluated independently in double precision, so
+        // only round-off separates the two (1e-9 relative).
+        let r = bekker_wheel_n(0.5, 0.2, 0.03, 1040.0, 28f64.to_radians(), 1600.0 * 9.81);
+        assert!((r - 383.912_082_024_748_8).abs() < 1e-9 * r, "{r}");
+        // φ = 0 (Nc → π + 2, Nγ = 0, l0 = z): c = 5000 Pa gives 171.7620 N.
+        let r0 = bekker_wheel_n(0.5, 0.2, 0.03, 5000.0, 0.0, 1600.0 * 9.81);
+        assert!((r0 - 171.761_976_396_341_9).abs() < 1e-9 * r0, "{r0}");
+    }
 }

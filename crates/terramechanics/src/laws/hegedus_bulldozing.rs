@@ -31,4 +31,16 @@ mod tests {
         let r = hegedus_per_width_n_per_m(0.1, 1000.0, 0.0, 10_000.0);
         assert!((r - 2.0 * (100.0 + 50.0)).abs() < 1e-9);
     }
+
+    #[test]
+    fn hegedus_at_thirty_degrees_by_hand() {
+        // φ = 30°: X = 30°, cot X = √3, tan(X + φ) = tan 60° = √3, so D1 = 2√3, and
+        // D2 = √3 + 3 tan 30° = 2√3: Rb = 2√3 c h + 6 γ h². With h = 0.05 m, c = 800 Pa,
+        // γ = 1600 × 9.81 N/m³: 80√3 + 235.44 = 374.004 N/m. Round-off only: 1e-12.
+        let gamma = 1600.0 * 9.81;
+        let r = hegedus_per_width_n_per_m(0.05, 800.0, 30f64.to_radians(), gamma);
+        let want = 2.0 * 3f64.sqrt() * 800.0 * 0.05 + 6.0 * gamma * 0.05 * 0.05;
+        assert!((r - want).abs() < 1e-12 * want, "{r} vs {want}");
+        assert!((want - 374.004_064_6).abs() < 1e-6);
+    }
 }
