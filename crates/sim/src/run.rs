@@ -13,7 +13,7 @@
 use nalgebra::DVector;
 use roverdyn_integrators::{IntegrateError, Integrator, IntegratorSettings};
 use roverdyn_multibody::{self as mb, Model, State, Workspace};
-use roverdyn_system::{Component, ComponentStates, ComponentStatesMut, MechanismView, PortEfforts};
+use roverdyn_system::{Component, ComponentStatesMut, MechanismView, PortEfforts};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -619,11 +619,8 @@ impl<'m> Simulation<'m> {
         let x = &self.state.x;
         let (layout, components) = self.sys.layout_and_components_mut();
         for (k, c) in components.iter_mut().enumerate() {
-            let states = ComponentStates {
-                continuous: &x.as_slice()[layout.component(k)],
-                discrete: &self.state.discrete[layout.discrete(k)],
-                terrain: &self.state.terrain,
-            };
+            let states =
+                layout.component_states(k, x.as_slice(), &self.state.discrete, &self.state.terrain);
             post.rates.clear();
             post.rates.resize(c.n_states(), 0.0);
             post.efforts.clear();
@@ -742,11 +739,12 @@ impl<'m> Simulation<'m> {
             .iter()
             .enumerate()
             .map(|(k, c)| {
-                let states = ComponentStates {
-                    continuous: &x.as_slice()[layout.component(k)],
-                    discrete: &self.state.discrete[layout.discrete(k)],
-                    terrain: &self.state.terrain,
-                };
+                let states = layout.component_states(
+                    k,
+                    x.as_slice(),
+                    &self.state.discrete,
+                    &self.state.terrain,
+                );
                 ComponentEnergy {
                     name: c.name().to_string(),
                     supplied_j: x[layout.ledger_supplied(k)],

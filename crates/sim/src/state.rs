@@ -10,7 +10,7 @@
 //! after-step stage, and `terrain` the terrain's changing state (the rut map).
 
 use nalgebra::DVector;
-use roverdyn_system::{Component, TerrainState};
+use roverdyn_system::{Component, ComponentStates, TerrainState};
 use std::ops::Range;
 
 /// Everything that changes during a run.
@@ -103,6 +103,21 @@ impl StateLayout {
     /// Component `k`'s discrete states.
     pub fn discrete(&self, k: usize) -> Range<usize> {
         self.discrete[k].clone()
+    }
+
+    /// Component `k`'s share of a state, read only.
+    pub fn component_states<'a>(
+        &self,
+        k: usize,
+        x: &'a [f64],
+        discrete: &'a [f64],
+        terrain: &'a TerrainState,
+    ) -> ComponentStates<'a> {
+        ComponentStates {
+            continuous: &x[self.component(k)],
+            discrete: &discrete[self.discrete(k)],
+            terrain,
+        }
     }
 
     /// Index of an assembly-wide audit integral in `x`.

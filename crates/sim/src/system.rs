@@ -11,9 +11,7 @@ use crate::timings::{Stage, StageTimer};
 use nalgebra::DVector;
 use roverdyn_integrators::ManifoldOde;
 use roverdyn_multibody::{self as mb, DynamicsError, JointKind, Model, Workspace};
-use roverdyn_system::{
-    Component, ComponentStage, ComponentStates, MechanismView, PortEfforts, TerrainState,
-};
+use roverdyn_system::{Component, ComponentStage, MechanismView, PortEfforts, TerrainState};
 
 /// One component's share of the energy ledger over a run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -185,27 +183,27 @@ impl<'m> AssembledSystem<'m> {
         let (mut supplied, mut dissipated) = (0.0, 0.0);
         for (k, c) in self.components.iter_mut().enumerate() {
             let start = self.timer.start();
-            let range = self.layout.component(k);
-            let states = ComponentStates {
-                continuous: &x.as_slice()[range.clone()],
-                discrete: &discrete[self.layout.discrete(k)],
-                terrain,
-            };
+            let states = self
+                .layout
+                .component_states(k, x.as_slice(), discrete, terrain);
             let p = c.evaluate(
                 &view,
                 states,
-                &mut dx.as_mut_slice()[range],
+                &mut dx.as_mut_slice()[self.layout.component(k)],
                 &mut self.efforts,
             );
             dx[self.layout.ledger_supplied(k)] = p.supplied_w;
             dx[self.layout.ledger_dissipated(k)] = p.dissipated_w;
             supplied += p.supplied_w;
             dissipated += p.dissipated_w;
-            let stage = match c.stage() {
-                ComponentStage::Contacts => Stage::Contacts,
-                ComponentStage::Forces => Stage::Forces,
-            };
-            self.timer.stop(stage, start);
+            // The stage is asked for only when timing: it is a dynamic call per evaluation.
+            if start.is_some() {
+                let stage = match c.stage() {
+                    ComponentStage::Contacts => Stage::Contacts,
+                    ComponentStage::Forces => Stage::Forces,
+                };
+                self.timer.stop(stage, start);
+            }
         }
         (supplied, dissipated)
     }
