@@ -1,29 +1,13 @@
 //! The climb search against the analytic limit of a single rigid driven wheel at a step, and
 //! a rock outside the wheel's track, on the wheel rig of `tests/data/wheel_rig.toml`.
 
-use roverdyn_climb::variant::{BURY_M, STEP_EXPONENT};
-use roverdyn_climb::{ClimbSetup, ObstacleKind, Outcome, RoverLayout, Track, search};
-use std::path::Path;
+mod common;
 
-/// The rig with `sets` overrides (`KEY=VALUE`).
-fn rig(obstacle: ObstacleKind, track: Track, mu: f64, sets: &[&str]) -> ClimbSetup {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/wheel_rig.toml");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let overrides: Vec<_> = sets
-        .iter()
-        .map(|s| roverdyn_scenario::Override::parse(s).unwrap())
-        .collect();
-    let scenario = roverdyn_scenario::parse_spec_with(&path, &text, &overrides)
-        .and_then(|s| s.build())
-        .expect("the rig builds");
-    let layout = RoverLayout::of(&scenario).expect("the rig has a wheel and a drive");
-    ClimbSetup {
-        base: scenario.spec.clone(),
-        layout,
-        obstacle,
-        track,
-        friction_coefficient: mu,
-    }
+use roverdyn_climb::{ObstacleKind, Outcome, Track, search};
+
+/// The wheel rig with `sets` overrides (`KEY=VALUE`).
+fn rig(obstacle: ObstacleKind, track: Track, mu: f64, sets: &[&str]) -> roverdyn_climb::ClimbSetup {
+    common::setup("wheel_rig.toml", obstacle, track, mu, sets)
 }
 
 /// The step height at which the wheel, resting on the ground against the step's rounded
@@ -40,23 +24,15 @@ fn rig(obstacle: ObstacleKind, track: Track, mu: f64, sets: &[&str]) -> ClimbSet
 /// sharp edge the normal runs from the edge to the centre, cos α = (r − H)/r, so
 /// H_max = r (1 − cos α*) = r (1 − 1/√(1 + μ²)) with tan α* = μ.
 ///
-/// The step is a rounded box (`|x/a|^p + |z/c|^p = 1` in the wheel's plane, p = 40, half
-/// length a, half height c = (H + bury)/2, top at H), so its normal reaches α* below the top:
-/// on the profile, x = a s, z = c u with s^p + u^p = 1, the normal is ∝ (s^{p−1}/a,
-/// u^{p−1}/c), so tan α = (c/a)(s/u)^{p−1}, s/u = (a tan α / c)^{1/(p−1)} and u = (1 +
-/// (s/u)^p)^{−1/p}. The contact lies c (1 − u) below the top, and the wheel centre, r along
-/// the normal from it, is at r above the ground:
-/// H = r (1 − cos α*) + c (1 − u). c depends on H: a fixed point, contracting (dc/dH = 1/2
-/// times a factor of a few per cent).
+/// The step is a rounded box, so its normal reaches α* a little below the top
+/// ([`common::edge_depth_m`]), and the wheel centre, r along the normal from there, is at r
+/// above the ground: H = r (1 − cos α*) + depth(H). The depth grows with H through the half
+/// height (H + bury)/2: a fixed point, contracting (its derivative is a few per cent).
 fn rounded_edge_limit(r: f64, mu: f64, half_length: f64) -> f64 {
     let alpha = mu.atan();
-    let p = f64::from(STEP_EXPONENT);
     let mut h = r * (1.0 - alpha.cos());
     for _ in 0..50 {
-        let c = 0.5 * (h + BURY_M);
-        let ratio = (half_length * alpha.tan() / c).powf(1.0 / (p - 1.0));
-        let u = (1.0 + ratio.powf(p)).powf(-1.0 / p);
-        h = r * (1.0 - alpha.cos()) + c * (1.0 - u);
+        h = r * (1.0 - alpha.cos()) + common::edge_depth_m(h, half_length, alpha);
     }
     h
 }
