@@ -48,29 +48,52 @@ fn record(o: &std::process::Output) -> serde_json::Value {
 #[test]
 fn a_rover_driven_up_a_slope_it_cannot_climb_is_stuck_and_on_flat_ground_it_is_not() {
     let dir = temp_dir("traverse-stuck");
-    // g = 9.81 m/s² tilted by 20° towards −x: (−g sin 20°, 0, −g cos 20°).
+    // g = 9.81 m/s² tilted by 20° towards −x: (−g sin 20°, 0, −g cos 20°). Given 60 s, the
+    // run must end when it is found stuck, at the end of that step.
     let slope = traverse(
         &dir.join("slope"),
-        &["--set", "gravity_m_per_s2=[-3.3552,0.0,-9.2184]"],
+        &[
+            "--set",
+            "gravity_m_per_s2=[-3.3552,0.0,-9.2184]",
+            "--set",
+            "simulation.duration_s=60.0",
+        ],
     );
     assert_eq!(slope.status.code(), Some(4), "{}", stderr(&slope));
     let r = record(&slope);
     assert_eq!(r["outcome"], "stuck");
-    assert_eq!(r["status"], "completed");
+    assert_eq!(r["status"], "stuck");
     let stuck = &r["stuck"];
     assert_eq!(stuck["reason"], "slip", "{stuck}");
     // Stuck as soon as the 1 s window is full, from the first sample on the sand.
     let t = stuck["t_s"].as_f64().unwrap();
     assert!((1.0..=2.0).contains(&t), "{stuck}");
     assert_eq!(stuck["position_m"].as_array().unwrap().len(), 3);
+    // Every wheel spins: the slope takes more pull than any of them has (see the header).
+    let spinning = stuck["wheels"].as_array().unwrap();
+    assert_eq!(spinning.len(), 6, "{stuck}");
     let summary = common::summary(&dir.join("slope"));
     assert_eq!(summary["rover"]["stuck"], *stuck);
+    assert_eq!(summary["status"], "stuck");
+    // The run ended at the step of the verdict: its last sample is the one that found it
+    // stuck, nearly a minute before the end time, and the outputs are complete up to it.
+    assert_eq!(summary["t_s"], stuck["t_s"], "{summary}");
+    assert_eq!(summary["simulated_time_s"].as_f64(), Some(t), "{summary}");
+    let (_, path) = read_csv(&dir.join("slope/path.csv"));
+    assert_eq!(path.last().unwrap()[0], t);
+    let (_, series) = read_csv(&dir.join("slope/timeseries.csv"));
+    assert_eq!(series.len(), path.len());
+    assert_eq!(r["duration_s"].as_f64(), Some(t));
 
     let flat = traverse(&dir.join("flat"), &[]);
     assert!(flat.status.success(), "{}", stderr(&flat));
     let r = record(&flat);
     assert_eq!(r["stuck"], serde_json::Value::Null);
     assert_eq!(r["outcome"], "not_reached");
+    assert_eq!(r["status"], "completed");
+    // Not stuck, so it runs to its end time (the sample clock's sum of 0.1 s intervals).
+    let end = r["duration_s"].as_f64().unwrap();
+    assert!((end - 4.0).abs() < 1e-9, "{end}");
     let slip = r["mean_slip"].as_f64().unwrap();
     assert!(slip > 0.0 && slip < 0.3, "{slip}");
     std::fs::remove_dir_all(&dir).unwrap();

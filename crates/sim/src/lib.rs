@@ -21,7 +21,8 @@ pub mod timings;
 
 pub use output::{CsvFile, OutputError, TimeSeries, write_csv, write_json};
 pub use recorder::{
-    CsvRecorder, PoseRecorder, Recorder, RunInfo, SampleRow, SeriesRecorder, SummaryRecorder,
+    CsvRecorder, PoseRecorder, Recorder, RunInfo, SampleRow, SeriesRecorder, StopRequest,
+    SummaryRecorder,
 };
 pub use rover_report::{RoverReport, WheelPeak};
 pub use roverdyn_system::{

@@ -36,6 +36,18 @@ pub trait Recorder {
     fn record(&mut self, sample: &SampleRow<'_>) -> Result<(), OutputError>;
     /// Called once when the run has ended, completed or diverged.
     fn finish(&mut self, summary: &Summary) -> Result<(), OutputError>;
+    /// Asked after every step: a recorder that has seen enough ends the run at the end of
+    /// that step, as [`RunStatus::Stuck`](crate::RunStatus::Stuck) for [`StopRequest::Stuck`].
+    fn stop_request(&self) -> Option<StopRequest> {
+        None
+    }
+}
+
+/// Why a recorder ends a run before its end time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopRequest {
+    /// The rover met a stuck criterion ([`crate::stuck`]).
+    Stuck,
 }
 
 /// Keeps the samples in memory, as a [`TimeSeries`].
@@ -157,6 +169,8 @@ impl<S: Serialize> Recorder for PoseRecorder<S> {
 pub struct SummaryRecorder {
     path: PathBuf,
     rover: RoverReportBuilder,
+    /// Whether a stuck verdict ends the run ([`SummaryRecorder::stopping_when_stuck`]).
+    stop_when_stuck: bool,
 }
 
 impl SummaryRecorder {
@@ -165,6 +179,7 @@ impl SummaryRecorder {
         Self {
             path: path.into(),
             rover: RoverReportBuilder::default(),
+            stop_when_stuck: false,
         }
     }
 
@@ -173,6 +188,16 @@ impl SummaryRecorder {
         Self {
             path: path.into(),
             rover: RoverReportBuilder::with_criteria(criteria),
+            stop_when_stuck: false,
+        }
+    }
+
+    /// The same recorder, asking the run to end at the end of the step whose sample found the
+    /// rover stuck (`roverdyn traverse`: nothing after it is part of the traverse).
+    pub fn stopping_when_stuck(self) -> Self {
+        Self {
+            stop_when_stuck: true,
+            ..self
         }
     }
 
@@ -208,5 +233,9 @@ impl Recorder for SummaryRecorder {
             rover: self.rover.report(),
         };
         write_json(&self.path, &file)
+    }
+
+    fn stop_request(&self) -> Option<StopRequest> {
+        (self.stop_when_stuck && self.rover.stuck().is_some()).then_some(StopRequest::Stuck)
     }
 }

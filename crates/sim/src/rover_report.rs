@@ -9,7 +9,7 @@
 //! `stuck` when the run met a stuck criterion ([`crate::stuck`]).
 
 use crate::recorder::{RunInfo, SampleRow};
-use crate::stuck::{Stuck, StuckColumns, StuckCriteria, StuckDetector};
+use crate::stuck::{Stuck, StuckColumns, StuckCriteria, StuckDetector, WheelSlipColumns};
 use roverdyn_multibody::JointKind;
 use serde::Serialize;
 
@@ -140,6 +140,11 @@ impl RoverReportBuilder {
         t.last = Some((here, supplied));
     }
 
+    /// Where and why the rover got stuck, once it has.
+    pub fn stuck(&self) -> Option<&Stuck> {
+        self.stuck.stuck()
+    }
+
     /// The report, if this is a rover run with at least one sample.
     pub fn report(&self) -> Option<RoverReport> {
         let layout = self.layout.as_ref()?;
@@ -187,7 +192,13 @@ fn layout(info: &RunInfo<'_>) -> Option<Layout> {
     }
     let slips = wheels
         .iter()
-        .filter_map(|w| Some((w.terrain_slip?, w.terrain_contact?)))
+        .filter_map(|w| {
+            Some(WheelSlipColumns {
+                name: w.name.clone(),
+                slip: w.terrain_slip?,
+                in_contact: w.terrain_contact?,
+            })
+        })
         .collect();
     let pz = index(&format!("{chassis_joint}.pz"));
     let stuck = StuckColumns::new(info.columns, [Some(px), Some(py), pz], slips);

@@ -20,7 +20,7 @@ use std::time::{Duration, Instant};
 
 use crate::columns::{DuplicateColumn, push_joint_values, unique_columns};
 use crate::output::OutputError;
-use crate::recorder::{Recorder, RunInfo, SampleRow, SeriesRecorder};
+use crate::recorder::{Recorder, RunInfo, SampleRow, SeriesRecorder, StopRequest};
 use crate::state::{Audit, SimState};
 use crate::summary::{RunStatus, Summary};
 use crate::system::{AssembledSystem, ComponentEnergy, Stepping};
@@ -360,7 +360,7 @@ impl<'m> Simulation<'m> {
         self.stop = Some(flag);
     }
 
-    /// Whether the run has ended (completed, diverged or interrupted).
+    /// Whether the run has ended (completed, diverged, interrupted or stuck).
     pub fn finished(&self) -> bool {
         self.progress.status.is_some()
     }
@@ -444,6 +444,11 @@ impl<'m> Simulation<'m> {
             self.step(recorders, progress)?;
             if self.progress.status.is_none() && self.stop_requested() {
                 self.progress.status = Some(RunStatus::Interrupted { t_s: self.state.t });
+            }
+            if self.progress.status.is_none()
+                && let Some(StopRequest::Stuck) = recorders.iter().find_map(|r| r.stop_request())
+            {
+                self.progress.status = Some(RunStatus::Stuck { t_s: self.state.t });
             }
         }
         Ok(())

@@ -52,6 +52,20 @@ pub struct Stuck {
     pub reason: String,
     /// The criterion, in words, with the numbers.
     pub detail: String,
+    /// The wheels whose own slip, averaged over the samples of the slip window in which each
+    /// touched the terrain, is above the slip threshold (the ones spinning), in column order.
+    pub wheels: Vec<String>,
+}
+
+/// Where one wheel's slip is in a row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelSlipColumns {
+    /// The wheel's contact component.
+    pub name: String,
+    /// `<wheel>.terrain.slip`.
+    pub slip: usize,
+    /// `<wheel>.terrain.in_contact`.
+    pub in_contact: usize,
 }
 
 /// The columns the detector reads, by index in a row.
@@ -59,8 +73,8 @@ pub struct Stuck {
 pub struct StuckColumns {
     /// The chassis origin's x, y and (if recorded) z.
     pub position: [Option<usize>; 3],
-    /// Each wheel's `(terrain.slip, terrain.in_contact)`.
-    pub wheels: Vec<(usize, usize)>,
+    /// Each wheel's slip and contact columns.
+    pub wheels: Vec<WheelSlipColumns>,
     /// `(nav.waypoint, nav.distance_m, number of waypoints)` of the first navigating
     /// component.
     pub navigation: Option<(usize, usize, usize)>,
@@ -71,7 +85,7 @@ impl StuckColumns {
     pub fn new(
         columns: &[String],
         position: [Option<usize>; 3],
-        wheels: Vec<(usize, usize)>,
+        wheels: Vec<WheelSlipColumns>,
     ) -> Self {
         let index = |name: &str| columns.iter().position(|c| c == name);
         let navigation = columns
@@ -101,8 +115,9 @@ pub struct StuckDetector {
     criteria: StuckCriteria,
     /// Since when some wheel has been on the terrain.
     touching_since: Option<f64>,
-    /// The samples' `(t, mean slip)` in the last `slip_time_s`.
-    window: VecDeque<(f64, f64)>,
+    /// The samples' `(t, mean slip, each wheel's slip or NaN off the terrain)` in the last
+    /// `slip_time_s`.
+    window: VecDeque<(f64, f64, Vec<f64>)>,
     /// The waypoint followed, the best distance to it and when it was last improved.
     progress: Option<(f64, f64, f64)>,
     stuck: Option<Stuck>,
@@ -145,6 +160,7 @@ impl StuckDetector {
                 position_m: [at(c.position[0]), at(c.position[1]), at(c.position[2])],
                 reason: reason.into(),
                 detail,
+                wheels: self.spinning_wheels(c),
             });
         }
     }
@@ -158,10 +174,17 @@ impl StuckDetector {
         let slips: Vec<f64> = c
             .wheels
             .iter()
-            .filter(|&&(_, contact)| v[contact] > 0.5)
-            .map(|&(slip, _)| v[slip])
+            .map(|w| {
+                if v[w.in_contact] > 0.5 {
+                    v[w.slip]
+                } else {
+                    f64::NAN
+                }
+            })
             .collect();
-        let mean = (!slips.is_empty()).then(|| slips.iter().sum::<f64>() / slips.len() as f64);
+        let touching: Vec<f64> = slips.iter().copied().filter(|s| !s.is_nan()).collect();
+        let mean =
+            (!touching.is_empty()).then(|| touching.iter().sum::<f64>() / touching.len() as f64);
         let k = self.criteria;
         let Some(mean) = mean else {
             self.touching_since = None;
@@ -169,11 +192,11 @@ impl StuckDetector {
             return None;
         };
         let since = *self.touching_since.get_or_insert(t);
-        self.window.push_back((t, mean));
+        self.window.push_back((t, mean, slips));
         while self
             .window
             .front()
-            .is_some_and(|&(t0, _)| t - t0 > k.slip_time_s)
+            .is_some_and(|&(t0, ..)| t - t0 > k.slip_time_s)
         {
             self.window.pop_front();
         }
@@ -187,6 +210,25 @@ impl StuckDetector {
                 ),
             )
         })
+    }
+
+    /// The wheels whose mean slip over the window's samples on the terrain is above the
+    /// threshold.
+    fn spinning_wheels(&self, c: &StuckColumns) -> Vec<String> {
+        c.wheels
+            .iter()
+            .enumerate()
+            .filter(|&(k, _)| {
+                let on: Vec<f64> = self
+                    .window
+                    .iter()
+                    .map(|w| w.2[k])
+                    .filter(|s| !s.is_nan())
+                    .collect();
+                !on.is_empty() && on.iter().sum::<f64>() / on.len() as f64 > self.criteria.slip
+            })
+            .map(|(_, w)| w.name.clone())
+            .collect()
     }
 
     fn progress_verdict(
@@ -230,7 +272,11 @@ mod tests {
         // t, x, y, slip, in_contact, waypoint, distance
         StuckColumns {
             position: [Some(1), Some(2), None],
-            wheels: vec![(3, 4)],
+            wheels: vec![WheelSlipColumns {
+                name: "w".into(),
+                slip: 3,
+                in_contact: 4,
+            }],
             navigation: Some((5, 6, 2)),
         }
     }
@@ -256,7 +302,32 @@ mod tests {
         // The window reaches 5 s at t = 5 s: 21 samples, one of them 0, mean 0.905.
         assert_eq!(s.t_s, 5.0);
         assert_eq!(s.position_m, [1.0, 2.0, 0.0]);
+        assert_eq!(s.wheels, ["w"]);
         assert!(low.stuck().is_none());
+    }
+
+    #[test]
+    fn the_verdict_names_the_spinning_wheels_only() {
+        // t, x, y, then (slip, in_contact) of wheels a, b, c; no navigation.
+        let wheel = |name: &str, slip| WheelSlipColumns {
+            name: name.into(),
+            slip,
+            in_contact: slip + 1,
+        };
+        let c = StuckColumns {
+            position: [Some(1), Some(2), None],
+            wheels: vec![wheel("a", 3), wheel("b", 5), wheel("c", 7)],
+            navigation: None,
+        };
+        let mut d = StuckDetector::new(StuckCriteria::default());
+        for k in 0..=20 {
+            let t = k as f64 * 0.25;
+            // a spins (0.98), b slips at 0.7, below the threshold, and c spins in the air: off
+            // the terrain it counts for nothing. The mean over a and b, 0.84, is above 0.8.
+            d.record(&c, t, &[t, 0.0, 0.0, 0.98, 1.0, 0.7, 1.0, 1.0, 0.0]);
+        }
+        let s = d.stuck().expect("the mean slip 0.84 is above 0.8");
+        assert_eq!(s.wheels, ["a"]);
     }
 
     #[test]

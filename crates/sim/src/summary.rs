@@ -23,6 +23,13 @@ pub enum RunStatus {
         /// Time of the last state [s].
         t_s: f64,
     },
+    /// A recorder found the rover stuck ([`crate::StopRequest::Stuck`]) and the run ended at the
+    /// end of that step; the samples up to `t_s` are kept, and the summary's `rover.stuck` says
+    /// where and why.
+    Stuck {
+        /// Time of the last state [s].
+        t_s: f64,
+    },
 }
 
 /// The figures a run reports in `summary.json`.

@@ -264,5 +264,6 @@ fn watch_run(sim: &mut Simulation<'_>, watch: &mut TipWatch<'_>, profile: &Profi
             Verdict::Failed(format!("diverged at t = {t_s} s: {reason}"))
         }
         RunStatus::Interrupted { t_s } => Verdict::Failed(format!("interrupted at t = {t_s} s")),
+        RunStatus::Stuck { t_s } => Verdict::Failed(format!("ended as stuck at t = {t_s} s")),
     }
 }

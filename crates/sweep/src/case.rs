@@ -23,6 +23,8 @@ pub enum CaseStatus {
     Diverged,
     /// The sweep was asked to stop while the case ran; its samples so far were written.
     Interrupted,
+    /// A recorder ended the run when it found the rover stuck; its samples were written.
+    Stuck,
     /// The sweep was asked to stop before the case began.
     Skipped,
     /// The case could not run or its output could not be written (see the message).
@@ -36,6 +38,7 @@ impl CaseStatus {
             Self::Completed => "completed",
             Self::Diverged => "diverged",
             Self::Interrupted => "interrupted",
+            Self::Stuck => "stuck",
             Self::Skipped => "skipped",
             Self::Error => "error",
         }
@@ -136,6 +139,7 @@ pub(crate) fn run_case(
                 RunStatus::Completed => CaseStatus::Completed,
                 RunStatus::Diverged { .. } => CaseStatus::Diverged,
                 RunStatus::Interrupted { .. } => CaseStatus::Interrupted,
+                RunStatus::Stuck { .. } => CaseStatus::Stuck,
             };
             let mut notes = run.warnings;
             if let RunStatus::Diverged { t_s, reason } = &run.summary.status {

@@ -45,6 +45,9 @@ pub struct Args {
     /// Print nothing on stdout (`traverse --json` prints its own record there).
     #[arg(skip)]
     silent: bool,
+    /// End the run at the end of the step whose sample found the rover stuck (`traverse`).
+    #[arg(skip)]
+    stop_when_stuck: bool,
 }
 
 impl Args {
@@ -65,6 +68,7 @@ impl Args {
             timings: false,
             viewer: false,
             silent,
+            stop_when_stuck: true,
         }
     }
 }
@@ -106,6 +110,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.out.join("summary.json"),
         super::stuck_criteria(&spec.report),
     );
+    if args.stop_when_stuck {
+        summary_file = summary_file.stopping_when_stuck();
+    }
     let bar = progress_bar(settings.duration_s, args.quiet);
     let started = Instant::now();
     let mut navigation = super::navigation::NavigationReport::default();
@@ -155,7 +162,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         super::view::write_page(&args.out, scenario_dir)?;
     }
     match &s.status {
-        RunStatus::Completed => Ok(ExitCode::SUCCESS),
+        // `traverse` turns a stuck run into its own exit code.
+        RunStatus::Completed | RunStatus::Stuck { .. } => Ok(ExitCode::SUCCESS),
         RunStatus::Interrupted { t_s } => {
             eprintln!("interrupted at t = {t_s} s; the samples so far were written");
             Ok(ExitCode::from(signals.exit_code()))
@@ -253,8 +261,17 @@ fn print_rover_report(r: &RoverReport) {
     println!("  peak wheel loads [N]: {}", loads.join(", "));
     if let Some(s) = &r.stuck {
         println!(
-            "  STUCK at t = {:.2} s, chassis at ({:.3}, {:.3}, {:.3}) m: {}",
-            s.t_s, s.position_m[0], s.position_m[1], s.position_m[2], s.detail
+            "  STUCK at t = {:.2} s, chassis at ({:.3}, {:.3}, {:.3}) m: {}; spinning: {}",
+            s.t_s,
+            s.position_m[0],
+            s.position_m[1],
+            s.position_m[2],
+            s.detail,
+            if s.wheels.is_empty() {
+                "none".to_string()
+            } else {
+                s.wheels.join(", ")
+            }
         );
     }
 }

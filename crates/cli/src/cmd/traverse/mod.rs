@@ -1,5 +1,7 @@
 //! `roverdyn traverse SCENARIO [--out DIR] [--json]`: a rover scenario with waypoints run as
-//! `roverdyn run` runs it (the same outputs in `DIR`), then summarised as a traverse:
+//! `roverdyn run` runs it (the same outputs in `DIR`), except that it ends at the end of the step
+//! whose sample met a stuck criterion of `[report]` (status `stuck`), then summarised as a
+//! traverse:
 //!
 //! - `path.csv`: `t_s, x_m, y_m, z_m, mean_slip` of the chassis origin per sample (the mean
 //!   slip of the wheels touching the terrain; `NaN` when none does);
@@ -9,11 +11,11 @@
 //! - `figures/traverse_path.png` and `.svg`: the path over the terrain's height map, coloured
 //!   by the mean slip, with the obstacles and the waypoints ([`figure`]).
 //!
-//! `traverse.json`: `scenario`, `status` (the run's: `completed`, `diverged`, `interrupted`),
-//! `outcome` (`reached`: every waypoint reached; `stuck`: a stuck criterion of `[report]` was
-//! met; `not_reached`: some waypoint was abandoned or still pending at the end; `completed`:
-//! no waypoints, not stuck), `stuck` (null, or `{t_s, position_m, reason, detail}` as in
-//! `summary.json`'s `rover.stuck`), `duration_s`, `distance_m`, `displacement_m`, `mean_slip`,
+//! `traverse.json`: `scenario`, `status` (the run's: `completed`, `stuck`, `diverged`,
+//! `interrupted`), `outcome` (`reached`: every waypoint reached; `stuck`: a stuck criterion of
+//! `[report]` was met; `not_reached`: some waypoint was abandoned or still pending at the end;
+//! `completed`: no waypoints, not stuck), `stuck` (null, or `{t_s, position_m, reason, detail,
+//! wheels}` as in `summary.json`'s `rover.stuck`; `wheels`: the spinning ones), `duration_s`, `distance_m`, `displacement_m`, `mean_slip`,
 //! `supplied_energy_j`, `energy_per_metre_j_per_m`, `waypoints` (`[{index, outcome, time_s}]`),
 //! `wheels` (`[{wheel, mean_slip, peak_slip, mean_sinkage_m, peak_sinkage_m, mean_load_n,
 //! peak_load_n}]`), `motors` (`[{motor, mean_power_w, peak_power_w, energy_j}]`). Numbers
@@ -223,10 +225,11 @@ fn print_lines(record: &Value, out: &Path) {
     );
     if let Some(s) = record["stuck"].as_object() {
         println!(
-            "  STUCK at t = {} s, position {}: {}",
+            "  STUCK at t = {} s, position {}: {}; spinning: {}",
             s["t_s"],
             s["position_m"],
-            s["detail"].as_str().unwrap_or_default()
+            s["detail"].as_str().unwrap_or_default(),
+            s["wheels"]
         );
     }
     println!(
