@@ -160,12 +160,72 @@ fn the_rover_climbs_the_height_the_search_reports_and_fails_just_above_it() {
     // edge slower than the stuck window's 3 mm/s and is judged stuck.)
     // The step's half length: (wheelbase + 6 r + 0.5) / 2 (`variant::step_obstacle`).
     let half_length = 0.5 * (WHEELBASE_M + 6.0 * RADIUS_M + 0.5);
-    let (statics, alpha) =
-        common::two_axle_rear_limit(WHEELBASE_M, RADIUS_M, MU_OBSTACLE, half_length);
+    let (statics, alpha) = two_axle_rear_limit(WHEELBASE_M, RADIUS_M, MU_OBSTACLE, half_length);
     assert!(
         (statics - 0.0870).abs() < 5e-4 && (alpha.to_degrees() - 62.8).abs() < 0.05,
         "{statics} m at {}°",
         alpha.to_degrees()
     );
     assert!(statics < hi, "statics {statics:.4} m, bracket [{lo}, {hi}]");
+}
+
+/// The quasi-static step limit of a rigid two-axle rover whose every wheel is driven and has
+/// the torque to slip, with the CoM on the axle line midway between the axles: the height at
+/// which the rear wheels, at the foot of the step and pulled by the front wheels on the
+/// plateau, can no longer lift onto its edge. Returns `(H [m], α [rad])`.
+///
+/// Statics in the rover's plane of symmetry (each axle's two wheels as one), wheelbase L,
+/// wheel radius r, weight W, the obstacle's friction μ_e (edge and plateau), φ_e = atan μ_e.
+/// The rear wheels touch only the edge, where its normal is α from the vertical; slipping, the
+/// edge gives them N along the normal and μ_e N along the tangent, so its force has
+/// horizontal to vertical parts −tan(α − φ_e) : 1 (backwards once α > φ_e). The front wheels
+/// on the plateau give the pull, at most μ_e times their load. The rover is pitched by θ,
+/// sin θ = H / L. Moments about the front wheels' contact give the rear's vertical load
+/// f_z (L cos θ − r sin α + δ tan(α − φ_e)) = W (L/2) cos θ, with δ how far below the plateau
+/// the rear contact lies ([`common::edge_depth_m`]); horizontal balance needs the pull
+/// f_z tan(α − φ_e) ≤ μ_e (W − f_z). The limit is the α where they are equal, and the wheel's
+/// centre, r above the ground, puts the step at H = r (1 − cos α) + δ.
+///
+/// The same statics with the front wheels at the edge, pushed by the rear ones on the
+/// ground, gives a higher limit on this rover (the front axle is the lighter one while it
+/// climbs), so the rear axle decides.
+fn two_axle_rear_limit(
+    wheelbase_m: f64,
+    radius_m: f64,
+    mu_edge: f64,
+    half_length_m: f64,
+) -> (f64, f64) {
+    let (l, r) = (wheelbase_m, radius_m);
+    let height = |alpha: f64| {
+        let mut h = r * (1.0 - alpha.cos());
+        for _ in 0..50 {
+            h = r * (1.0 - alpha.cos()) + common::edge_depth_m(h, half_length_m, alpha);
+        }
+        h
+    };
+    // The pull the front can give less the pull the rear needs, per unit weight.
+    let margin = |alpha: f64| {
+        let h = height(alpha);
+        let cos_theta = (1.0 - (h / l).powi(2)).sqrt();
+        let t = (alpha - mu_edge.atan()).tan();
+        let delta = common::edge_depth_m(h, half_length_m, alpha);
+        let fz = 0.5 * l * cos_theta / (l * cos_theta - r * alpha.sin() + delta * t);
+        mu_edge * (1.0 - fz) - fz * t
+    };
+    // Bisection between a climbable α (the edge's friction cone alone holds the wheel) and a
+    // vertical face.
+    let (mut lo, mut hi) = (mu_edge.atan(), 0.5 * std::f64::consts::PI - 1e-6);
+    assert!(
+        margin(lo) > 0.0 && margin(hi) < 0.0,
+        "no limit below a vertical face"
+    );
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if margin(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (height(lo), lo)
 }

@@ -1,15 +1,20 @@
 //! A stop request ends a run at the end of the step in progress, as `Interrupted`, with the
-//! samples so far finished like those of any other run.
+//! samples so far finished like those of any other run; a recorder's stop request
+//! ([`Recorder::stop_request`]) ends it the same way, as `Stuck`.
 
 use nalgebra::Vector3;
 use roverdyn_integrators::{IntegratorKind, IntegratorSettings};
-use roverdyn_sim::{RunSettings, RunStatus, SeriesRecorder, Simulation};
+use roverdyn_multibody::{Model, State};
+use roverdyn_sim::{
+    OutputError, Recorder, RunInfo, RunSettings, RunStatus, SampleRow, SeriesRecorder, Simulation,
+    StopRequest, Summary,
+};
 use roverdyn_test_support::{free_body, free_state};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-#[test]
-fn a_raised_stop_flag_ends_the_run_after_the_current_step_as_interrupted() {
+/// A box tumbling in free fall, to run for 1000 s at 1 ms steps with a sample per step.
+fn tumbling_box() -> (Model, State, RunSettings) {
     let model = free_body("box", 2.0, [0.1, 0.2, 0.3], Vector3::new(0.0, 0.0, -9.81));
     let initial = free_state(&model, [0.0; 3], [0.1, 2.0, 0.1], [1.0, 0.0, 0.0]);
     let settings = RunSettings::new(
@@ -20,6 +25,12 @@ fn a_raised_stop_flag_ends_the_run_after_the_current_step_as_interrupted() {
             ..IntegratorSettings::default()
         },
     );
+    (model, initial, settings)
+}
+
+#[test]
+fn a_raised_stop_flag_ends_the_run_after_the_current_step_as_interrupted() {
+    let (model, initial, settings) = tumbling_box();
     let mut sim = Simulation::new(&model, Vec::new(), &initial, &settings).unwrap();
     let flag = Arc::new(AtomicBool::new(false));
     sim.stop_on(flag.clone());
@@ -44,4 +55,51 @@ fn a_raised_stop_flag_ends_the_run_after_the_current_step_as_interrupted() {
     let series = series.into_series();
     assert_eq!(series.rows.len(), 26);
     assert!(series.rows.iter().flatten().all(|x| x.is_finite()));
+}
+
+/// Asks to end the run as stuck once it has recorded a sample at or after `from_s`.
+struct StuckAfter {
+    from_s: f64,
+    seen: bool,
+}
+
+impl Recorder for StuckAfter {
+    fn begin(&mut self, _: &RunInfo<'_>) -> Result<(), OutputError> {
+        Ok(())
+    }
+
+    fn record(&mut self, sample: &SampleRow<'_>) -> Result<(), OutputError> {
+        self.seen |= sample.t >= self.from_s;
+        Ok(())
+    }
+
+    fn finish(&mut self, _: &Summary) -> Result<(), OutputError> {
+        Ok(())
+    }
+
+    fn stop_request(&self) -> Option<StopRequest> {
+        self.seen.then_some(StopRequest::Stuck)
+    }
+}
+
+#[test]
+fn a_recorders_stop_request_ends_the_run_after_the_step_it_recorded_as_stuck() {
+    let (model, initial, settings) = tumbling_box();
+    let mut sim = Simulation::new(&model, Vec::new(), &initial, &settings).unwrap();
+    let mut stuck = StuckAfter {
+        from_s: 0.0395,
+        seen: false,
+    };
+    let mut series = SeriesRecorder::default();
+    let summary = sim
+        .run(&mut [&mut series, &mut stuck], &mut |_| {})
+        .unwrap();
+    // The 40th step's sample (t = 0.040 s) is the first at or after 0.0395 s: the run ends
+    // there, not 10⁶ steps later, and every recorder has that sample.
+    assert_eq!(summary.steps, 40);
+    match summary.status {
+        RunStatus::Stuck { t_s } => assert!((t_s - 0.040).abs() < 1e-12, "{t_s}"),
+        other => panic!("expected a stuck run, got {other:?}"),
+    }
+    assert_eq!(series.into_series().rows.len(), 41);
 }
