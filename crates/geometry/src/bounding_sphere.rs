@@ -120,4 +120,17 @@ mod tests {
             None
         );
     }
+
+    #[test]
+    fn an_obstacle_in_the_environment_keeps_its_bounding_sphere() {
+        // A rock is bounded, so the broadphase may skip it: as an environment surface it keeps
+        // the half-diagonal of its semi-axes' box, by hand √(0.12² + 0.1² + 0.08²) = 0.175499 m
+        // (1e-12: rounding), and that sphere holds its sampled surface (an obstacle reported
+        // unbounded would never be skipped).
+        let rock = Superellipsoid::ellipsoid([0.12, 0.1, 0.08]).unwrap();
+        let env = EnvironmentSurface::Obstacle(rock);
+        let bound = env.bounding_radius_m().expect("an obstacle is bounded");
+        assert!((bound - 0.0308_f64.sqrt()).abs() < 1e-12, "{bound}");
+        assert!(sampled_radius(&env) <= bound * (1.0 + 1e-12));
+    }
 }

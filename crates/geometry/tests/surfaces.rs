@@ -6,7 +6,10 @@ use roverdyn_geometry::terrain::{
     FormulaTerrain, GaussianHill, GaussianHills, InclinedPlane, Plane, Sinusoid,
 };
 use roverdyn_geometry::wheel::{RoundedWheel, Sphere, Spheroid};
-use roverdyn_geometry::{LocalGeometry, Surface};
+use roverdyn_geometry::{
+    CurvatureBounds, Domain, GeometryError, HeightField, LocalGeometry, Orientation, Scalar,
+    Surface,
+};
 
 #[test]
 fn sphere_matches_seed_b9_to_b14() {
@@ -304,4 +307,128 @@ fn rounded_wheel_curvatures_match_its_profile_everywhere() {
             assert_relative_eq!(*a, b, max_relative = 1e-9);
         }
     }
+}
+
+/// A corrugation is a generalised cylinder: along its ridges it is straight, across them its
+/// curvature is the profile's, κ = −h''(s)/(1 + h'(s)²)^{3/2} (do Carmo 1976, §1-5), whatever
+/// the azimuth. At azimuth 0.5 rad both slopes h_x, h_y are non-zero, so the height-field
+/// parametrisation is not orthogonal (g_u·g_v = h_x h_y) and the metric's off-diagonal term
+/// enters K; the principal curvatures must still be (0, κ). Tolerance: rounding of terms of
+/// size A k² ≈ 1.2 /m (1e-12).
+#[test]
+fn a_rotated_corrugation_keeps_the_curvatures_of_its_profile() {
+    let (amp, wavelength, az) = (0.05, 1.3, 0.5_f64);
+    let s = Sinusoid {
+        amplitude_m: amp,
+        wavelength_m: wavelength,
+        azimuth_rad: az,
+        phase_rad: 0.2,
+    };
+    let k = 2.0 * std::f64::consts::PI / wavelength;
+    for &(x, y) in &[(0.3, -0.2), (0.77, -0.3), (-1.1, 0.9)] {
+        let arc = x * az.cos() + y * az.sin();
+        let h1 = amp * k * (k * arc + 0.2).cos();
+        let h2 = -amp * k * k * (k * arc + 0.2).sin();
+        let kappa = -h2 / (1.0 + h1 * h1).powf(1.5);
+        let g = LocalGeometry::outward(&s, x, y).unwrap();
+        assert!(
+            g.tangent[0].dot(&g.tangent[1]).abs() > 1e-4,
+            "orthogonal at ({x}, {y})"
+        );
+        let got = g.principal_curvatures();
+        let want = if kappa < 0.0 {
+            [kappa, 0.0]
+        } else {
+            [0.0, kappa]
+        };
+        for (a, b) in got.iter().zip(want) {
+            assert_relative_eq!(*a, b, epsilon = 1e-12);
+        }
+        assert_relative_eq!(g.curvature[(0, 1)], g.curvature[(1, 0)], epsilon = 1e-12);
+    }
+}
+
+/// A height field whose value is not finite (an overflowed formula, a corrupt DEM value).
+struct InfiniteHeight;
+
+impl HeightField for InfiniteHeight {
+    fn name(&self) -> &'static str {
+        "infinite"
+    }
+    fn height<D: Scalar>(&self, x: D, _y: D) -> D {
+        x * 0.0 + f64::INFINITY
+    }
+    fn curvature_bounds(&self) -> Option<CurvatureBounds> {
+        None
+    }
+}
+
+#[test]
+fn a_non_finite_point_is_an_error_not_a_frame() {
+    // Its tangents (1, 0, 0) and (0, 1, 0) and its zero curvature are finite, so only the
+    // point's own check can refuse it.
+    match LocalGeometry::outward(&InfiniteHeight, 0.3, -0.2) {
+        Err(GeometryError::NonFinite { what }) => assert_eq!(what, "infinite"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// `g(u, v) = (L u + L v, ε v, 0)` with L = 1e6 m: tangents of length 1e6 m whose angle is
+/// ε/L = 1e-15 rad.
+struct NearlyParallel;
+
+impl Surface for NearlyParallel {
+    fn name(&self) -> &'static str {
+        "nearly_parallel"
+    }
+    fn point<D: Scalar>(&self, u: D, v: D) -> [D; 3] {
+        [(u + v) * 1e6, v * 1e-9, u * 0.0]
+    }
+    fn domain(&self) -> Domain {
+        Domain::UNBOUNDED
+    }
+    fn orientation(&self) -> Orientation {
+        Orientation::Outward
+    }
+    fn curvature_bounds(&self) -> Option<CurvatureBounds> {
+        None
+    }
+}
+
+#[test]
+fn nearly_parallel_tangents_are_judged_relative_to_their_length() {
+    // Tangents longer than a metre are judged by their angle (|w| ≤ 1e-12 |g_v|): 1e-15 rad
+    // is below the frame's resolution, so this is degenerate, not a frame built from the
+    // 1e-9 m residue of a cancellation.
+    match LocalGeometry::outward(&NearlyParallel, 0.0, 0.0) {
+        Err(GeometryError::Degenerate { reason, .. }) => {
+            assert_eq!(reason, "tangents are parallel")
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_sphere_near_its_pole_is_degenerate_where_it_is() {
+    // B.8 at cos θ = 1e-13: |g_φ| = r cos θ = 1e-13 m on the unit sphere, and B.14's torsion
+    // tan θ / r ≈ 1e13 /m. The parallel's tangent has no significant digits left, so the
+    // geometry is refused at its parameters with the reason: in the seed's order (θ, φ) g_φ
+    // is the second tangent, in the outward order (φ, θ) the first.
+    let s = Sphere { radius_m: 1.0 };
+    let theta = (1e-13_f64).acos();
+    let reason = |g: Result<LocalGeometry, GeometryError>| match g {
+        Err(GeometryError::Degenerate { u, reason, .. }) => {
+            assert_eq!(u, theta);
+            reason
+        }
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(
+        reason(LocalGeometry::seed(&s, theta, 0.4)),
+        "tangents are parallel"
+    );
+    assert_eq!(
+        reason(LocalGeometry::outward(&s, theta, 0.4)),
+        "first tangent vanishes"
+    );
 }

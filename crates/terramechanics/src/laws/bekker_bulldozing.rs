@@ -13,6 +13,9 @@ use std::f64::consts::{FRAC_PI_4, PI};
 /// with `α = acos(1 − 2z/D)`, `l0 = z tan²(45° − φ/2)`, `Kc = (Nc − tan φ) cos² φ`,
 /// `Kγ = (2 Nγ/tan φ + 1) cos² φ`; `γ` is the weight density [N/m³] and angles in the
 /// empirical 540 and 180 terms are in degrees, as in the source.
+///
+/// The sinkage is taken in [0, D/2]: the frontal angle α ends at 90° when the wheel is sunk to
+/// its axle, and a deeper wheel is held there.
 pub fn bekker_wheel_n(
     diameter_m: f64,
     width_m: f64,
@@ -74,5 +77,22 @@ mod tests {
         // φ = 0 (Nc → π + 2, Nγ = 0, l0 = z): c = 5000 Pa gives 171.7620 N.
         let r0 = bekker_wheel_n(0.5, 0.2, 0.03, 5000.0, 0.0, 1600.0 * 9.81);
         assert!((r0 - 171.761_976_396_341_9).abs() < 1e-9 * r0, "{r0}");
+    }
+
+    #[test]
+    fn a_wheel_sunk_to_its_axle_by_hand_and_no_deeper() {
+        // z = D/2: α = acos(0) = 90°, so sin(α + φ)/(2 sin α cos φ) = 1/2 and the front term is
+        // b (2 z c Kc + γ z² Kγ)/2 = 5909.8916 N (Kc, Kγ as in `bekker_bulldozing_by_hand`);
+        // l0 = z tan²(31°) = 0.0902584 m adds 4.1629 + 0.1479 + 14.1005 N: Rb = 5928.3029 N,
+        // evaluated independently in double precision (round-off only: 1e-9 relative).
+        let f = |z| bekker_wheel_n(0.5, 0.2, z, 1040.0, 28f64.to_radians(), 1600.0 * 9.81);
+        let axle = f(0.25);
+        assert!((axle - 5_928.302_945_381_114).abs() < 1e-9 * axle, "{axle}");
+        // The restated formula's frontal angle ends at 90°: a wheel sunk past its axle (an
+        // input the contact can produce) is held at the axle's value, not extrapolated along
+        // acos(1 − 2z/D) towards α = 180°.
+        for z in [0.3, 0.4, 0.5, 0.8] {
+            assert_eq!(f(z), axle, "z = {z}");
+        }
     }
 }
