@@ -55,6 +55,11 @@ pub struct InteractionOutput {
     pub stored_energy_j: f64,
     /// Its rate along the current motion \[W\].
     pub stored_power_w: f64,
+    /// `−∂f_C/∂v_C`, the slope of the force in C along each of C's axes with respect to the
+    /// velocity of the wheel's point at C (x, y tangential, z normal) [N·s/m]: the Kelvin-Voigt
+    /// dampers while they act (a sticking tangential spring, an unclamped normal force), 0
+    /// otherwise. The implicit-damping integrator folds it into the mass matrix.
+    pub damping_c_n_s_per_m: [f64; 3],
 }
 
 impl InteractionModel {
@@ -121,6 +126,18 @@ impl InteractionModel {
         }
     }
 
+    /// The slopes of a law without springs: wong-reece's normal damper while the normal force
+    /// pushes. Its rolling forces' slopes in the slip velocity (the rest blend's) are not
+    /// given, so those forces stay explicit.
+    fn law_damping(&self, output: &ContactOutput) -> [f64; 3] {
+        match &self.model {
+            WheelModel::WongReece(m) if output.force_n[2] > 0.0 => {
+                [0.0, 0.0, m.normal_damping_n_s_per_m()]
+            }
+            _ => [0.0; 3],
+        }
+    }
+
     fn capacity_n(&self, s: &Springs, normal_force_n: f64, input: &ContactInput) -> f64 {
         match (s.capacity, &self.model) {
             (
@@ -161,16 +178,28 @@ impl InteractionModel {
         let Some(s) = self.springs else {
             return InteractionOutput {
                 output,
+                damping_c_n_s_per_m: self.law_damping(&output),
                 ..Default::default()
             };
         };
         let mut rate = [0.0; 2];
+        let mut damping = [0.0; 3];
         if z > 0.0 {
             let cap = self.capacity_n(&s, output.force_n[2], input);
             let v = input.slip_velocity_m_per_s;
             let (_, sat) = spring::tangential(s.tangential, y, v, cap, s.coupling);
             for a in 0..2 {
                 rate[a] = if sat[a] { 0.0 } else { v[a] };
+                // A saturated axis sits on the capacity, which does not follow its velocity.
+                damping[a] = if sat[a] {
+                    0.0
+                } else {
+                    s.tangential.damping_n_s_per_m
+                };
+            }
+            // ż = −v_z: Fn = kn z + dn ż has the slope −dn in v_z while it pushes.
+            if output.force_n[2] > 0.0 {
+                damping[2] = s.normal.damping_n_s_per_m;
             }
         }
         let zr = if z > 0.0 {
@@ -183,6 +212,7 @@ impl InteractionModel {
             extension_rate_m_per_s: rate,
             stored_energy_j: Self::stored(&s, z, y),
             stored_power_w: zr + s.tangential.stiffness_n_per_m * (y[0] * rate[0] + y[1] * rate[1]),
+            damping_c_n_s_per_m: damping,
         }
     }
 
@@ -213,5 +243,51 @@ impl InteractionModel {
             spring::slide_anchor(s.tangential, y, cap, s.coupling);
         }
         before - Self::stored(&s, 0.0, *y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const KV: KelvinVoigt = KelvinVoigt {
+        stiffness_n_per_m: 4.9e5,
+        damping_n_s_per_m: 3000.0,
+    };
+
+    /// The rigid model's forces at the contact point's velocity `v` in C (`ż = −v_z`).
+    fn force(m: &InteractionModel, y: [f64; 2], v: [f64; 3]) -> InteractionOutput {
+        let input = ContactInput {
+            penetration_m: 1e-3,
+            penetration_rate_m_per_s: -v[2],
+            slip_velocity_m_per_s: [v[0], v[1]],
+            radius_m: 0.1425,
+            width_m: 0.12,
+            ..Default::default()
+        };
+        m.evaluate(&input, y, &WheelState::default())
+    }
+
+    #[test]
+    fn the_damping_slopes_are_the_forces_derivatives_in_the_point_velocity() {
+        let m = InteractionModel::rigid(KV, KV, 0.8).unwrap();
+        // Sticking (|F_t| = ks |y| ≈ 49 N ≪ μ Fn ≈ 390 N) and pushing: every axis damps.
+        let (y, v) = ([1e-4, -5e-5], [1e-3, 2e-3, -1e-3]);
+        let at = force(&m, y, v);
+        // The forces are linear in v here, so a forward difference is exact up to rounding:
+        // 1e-6 m/s moves them by ~3e-3 N, known to ~1e-13 N, so 1e-6 relative is ample.
+        let dv = 1e-6;
+        for a in 0..3 {
+            let mut w = v;
+            w[a] += dv;
+            let slope = -(force(&m, y, w).output.force_n[a] - at.output.force_n[a]) / dv;
+            let d = at.damping_c_n_s_per_m[a];
+            assert!((slope - d).abs() < 1e-6 * d, "axis {a}: {slope} vs {d}");
+        }
+        // Sliding on the friction circle (ks |y| ≫ μ Fn), the tangential force sits on the
+        // capacity: no tangential slope is declared, as the anchor slides.
+        let sliding = force(&m, [0.01, 0.0], v);
+        assert_eq!(sliding.damping_c_n_s_per_m[..2], [0.0, 0.0]);
+        assert_eq!(sliding.damping_c_n_s_per_m[2], KV.damping_n_s_per_m);
     }
 }

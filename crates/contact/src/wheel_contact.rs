@@ -38,14 +38,16 @@ use crate::error::ContactError;
 use crate::interaction::{InteractionModel, InteractionOutput};
 use crate::sampling::{Reading, push_signals_or_nan, sample_readings, stored_energy_or_nan};
 use crate::tracked_coords::{self, COORD_STATES};
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, Matrix3, Vector3};
 use roverdyn_geometry::contact::{
     ContactCoords, ContactSolution, InitialContactOptions, ProjectionOptions, TrackingMethod,
     contact_rate, initial_contact, project, sphere_contact,
 };
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::{GeometryError, Surface};
-use roverdyn_multibody::{self as mb, Expressed, ExternalWrench, FramePort, Model, Workspace};
+use roverdyn_multibody::{
+    self as mb, BodyDamper, BodyId, Expressed, ExternalWrench, FramePort, Model, Workspace,
+};
 use roverdyn_spatial::{Pose, Twist, Wrench};
 use roverdyn_system::{
     Component, ComponentPower, ComponentSample, ComponentStage, ComponentStates,
@@ -680,6 +682,15 @@ impl WheelContact {
     }
 }
 
+/// The damper of a pair in contact at its contact point: the interaction's slopes along C's
+/// axes, `d_W = R_WC diag(d) R_WCᵀ`, on the velocity of the wheel's point at C.
+fn contact_damper(body: BodyId, r: &PairReading) -> BodyDamper {
+    let rot = r.kinematics.x_wc.rotation.matrix();
+    let d = Vector3::from(r.interaction.damping_c_n_s_per_m);
+    let d_w = rot * Matrix3::from_diagonal(&d) * rot.transpose();
+    BodyDamper::at_point(body, &r.kinematics.x_wc.translation, &d_w)
+}
+
 /// The line across a rim of width `width_m` under the contact point, where the accepted
 /// sinkage is recorded.
 fn contact_line(width_m: f64, kin: &ContactKinematics) -> Footprint {
@@ -731,6 +742,9 @@ impl WheelContact {
             } else {
                 match self.read_pair(p, &x_ws, &v_wb_w, states) {
                     Ok(r) => {
+                        if r.in_contact && efforts.dampers_requested() {
+                            efforts.dampers.push(contact_damper(self.port.body, &r));
+                        }
                         readings.push(r);
                         (r.wrench_w, r.interaction)
                     }

@@ -184,6 +184,10 @@ impl Component for JointServo {
     ) -> ComponentPower {
         let tau = self.effort(view);
         efforts.tau[self.dof] += tau;
+        // τ = kv (ω* − ω) has the slope −kv in ω until it saturates.
+        if efforts.dampers_requested() && tau.abs() < self.limit {
+            efforts.joint_dampers[self.dof] += self.gain;
+        }
         ComponentPower {
             supplied_w: tau * view.v[self.dof],
             dissipated_w: 0.0,

@@ -4,6 +4,7 @@ use crate::dims::Dims;
 use crate::dopri5::Dopri5;
 use crate::error::IntegrateError;
 use crate::etdrk4::Etdrk4;
+use crate::implicit_euler::ImplicitEuler;
 use crate::kind::IntegratorKind;
 use crate::ode::ManifoldOde;
 use crate::rk4::Rk4;
@@ -25,6 +26,7 @@ enum Method {
     Rk4(Box<Rk4>),
     Dopri5(Box<Dopri5>),
     Etdrk4(Box<Etdrk4>),
+    ImplicitEuler(ImplicitEuler),
 }
 
 impl Integrator {
@@ -38,6 +40,7 @@ impl Integrator {
             IntegratorKind::Rk4 => Method::Rk4(Box::new(Rk4::new(dims))),
             IntegratorKind::Dopri5 => Method::Dopri5(Box::new(Dopri5::new(dims, settings))),
             IntegratorKind::Etdrk4 => Method::Etdrk4(Box::new(Etdrk4::new(dims))),
+            IntegratorKind::ImplicitEuler => Method::ImplicitEuler(ImplicitEuler::new(dims)),
         };
         Ok(Self {
             kind: settings.kind,
@@ -76,6 +79,7 @@ impl Integrator {
             Method::Rk4(m) => m.step(sys, t, q, x, dt),
             Method::Dopri5(m) => m.step(sys, t, q, x, dt),
             Method::Etdrk4(m) => m.step(sys, t, q, x, dt),
+            Method::ImplicitEuler(m) => m.step(sys, t, q, x, dt),
         }
     }
 

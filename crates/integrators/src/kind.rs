@@ -6,7 +6,7 @@ use std::str::FromStr;
 
 /// Which time integrator advances the state.
 ///
-/// Serialised as `"semi-implicit-euler"`, `"rk4"`, `"dopri5"` or `"etdrk4"`.
+/// Serialised as `"semi-implicit-euler"`, `"rk4"`, `"dopri5"`, `"etdrk4"` or `"implicit-euler"`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum IntegratorKind {
     /// Semi-implicit (symplectic) Euler, first order, fixed step: `x` first, then `q` with the
@@ -23,15 +23,21 @@ pub enum IntegratorKind {
     /// (motor windings) exactly, everything else as RK4 (RKMK form).
     #[serde(rename = "etdrk4")]
     Etdrk4,
+    /// Semi-implicit Euler with the damping forces implicit (MuJoCo's `implicitfast`): the
+    /// rates solve `(M + h·B) v̇ = f` with the system's damping matrix `B`, and the stiff
+    /// diagonal states take a linearly implicit step; first order, fixed step.
+    #[serde(rename = "implicit-euler")]
+    ImplicitEuler,
 }
 
 impl IntegratorKind {
     /// Every kind, in the order the documentation lists them.
-    pub const ALL: [IntegratorKind; 4] = [
+    pub const ALL: [IntegratorKind; 5] = [
         IntegratorKind::SemiImplicitEuler,
         IntegratorKind::Rk4,
         IntegratorKind::Dopri5,
         IntegratorKind::Etdrk4,
+        IntegratorKind::ImplicitEuler,
     ];
 
     /// The name used in scenario files and on the command line.
@@ -41,6 +47,7 @@ impl IntegratorKind {
             IntegratorKind::Rk4 => "rk4",
             IntegratorKind::Dopri5 => "dopri5",
             IntegratorKind::Etdrk4 => "etdrk4",
+            IntegratorKind::ImplicitEuler => "implicit-euler",
         }
     }
 
@@ -49,10 +56,16 @@ impl IntegratorKind {
         matches!(self, IntegratorKind::Dopri5)
     }
 
+    /// True for methods whose update removes energy that their stages did not book, reported
+    /// as [`crate::StepInfo::numerical_dissipation_j`] (the exponential and implicit methods).
+    pub fn books_numerical_dissipation(self) -> bool {
+        matches!(self, IntegratorKind::Etdrk4 | IntegratorKind::ImplicitEuler)
+    }
+
     /// The classical order of convergence of the method's propagated solution.
     pub fn order(self) -> u32 {
         match self {
-            IntegratorKind::SemiImplicitEuler => 1,
+            IntegratorKind::SemiImplicitEuler | IntegratorKind::ImplicitEuler => 1,
             IntegratorKind::Rk4 | IntegratorKind::Etdrk4 => 4,
             IntegratorKind::Dopri5 => 5,
         }
@@ -68,7 +81,7 @@ impl fmt::Display for IntegratorKind {
 /// The error of parsing an unknown integrator name.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown integrator {given:?}, expected one of \"semi-implicit-euler\", \"rk4\", \"dopri5\", \"etdrk4\""
+    "unknown integrator {given:?}, expected one of \"semi-implicit-euler\", \"rk4\", \"dopri5\", \"etdrk4\", \"implicit-euler\""
 )]
 pub struct UnknownIntegrator {
     /// The name that was given.

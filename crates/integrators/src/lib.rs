@@ -10,6 +10,10 @@
 //! - [`IntegratorKind::Etdrk4`]: Cox–Matthews exponential RK4: the stiff diagonal linear part
 //!   the system declares ([`ManifoldOde::stiff_diagonal`]) exactly, the rest as RK4, with the
 //!   energy its update removes reported as numerical dissipation.
+//! - [`IntegratorKind::ImplicitEuler`]: semi-implicit Euler with the damping forces implicit
+//!   (`(M + h·B) v̇ = f`, [`ManifoldOde::rates_implicit`]) and the stiff diagonal linearly
+//!   implicit, order 1, with the energy its implicit terms remove reported as numerical
+//!   dissipation.
 //!
 //! Every method combines tangent increments and moves with [`ManifoldOde::retract`]; the RK
 //! methods correct stage slopes with [`ManifoldOde::dexp_inv`], so orientations stay on SO(3) and
@@ -20,6 +24,7 @@ mod dims;
 mod dopri5;
 mod error;
 mod etdrk4;
+mod implicit_euler;
 mod integrator;
 mod kind;
 mod ode;

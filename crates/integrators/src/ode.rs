@@ -66,6 +66,37 @@ pub trait ManifoldOde {
         energy_weight.fill(0.0);
     }
 
+    /// Optional rates for the implicit-damping method ([`crate::IntegratorKind::ImplicitEuler`]):
+    /// writes what [`ManifoldOde::rates`] writes, except that the joint accelerations (the first
+    /// `nt` entries of `dx`) are `v̇ = (M + h·B)⁻¹ f(t, q, x)` instead of `M⁻¹ f`, where
+    /// `B = −∂f/∂v` is the system's damping matrix (Coriolis derivatives dropped, as in MuJoCo's
+    /// `implicitfast`), and returns `true`. A step of `v₊ = v + h·v̇` is then the linearly
+    /// implicit (backward) Euler step of the damping forces.
+    ///
+    /// The default returns `false`: the system has no damping matrix, and the method falls back
+    /// to [`ManifoldOde::rates`], which makes it the semi-implicit Euler method.
+    fn rates_implicit(
+        &mut self,
+        t: f64,
+        q: &DVector<f64>,
+        x: &DVector<f64>,
+        h: f64,
+        dq: &mut DVector<f64>,
+        dx: &mut DVector<f64>,
+    ) -> bool {
+        let _ = (t, q, x, h, dq, dx);
+        false
+    }
+
+    /// `aᵀ B b` for the damping matrix `B` of the last [`ManifoldOde::rates_implicit`] call that
+    /// returned `true` (`a`, `b` of length `nt`). The implicit method books with it the energy its
+    /// update removes beyond what the rates booked. The default, for a system without a damping
+    /// matrix, is 0.
+    fn damping_form(&self, a: &[f64], b: &[f64]) -> f64 {
+        let _ = (a, b);
+        0.0
+    }
+
     /// Optional fast path for the semi-implicit Euler method: writes only the tangent rate of `q`
     /// at `(t, q, x)` into `dq` and returns `true`.
     ///

@@ -13,8 +13,9 @@ pub struct StepInfo {
     pub error_norm: Option<f64>,
     /// The step the method would take next if not limited [s]. Equals `dt` for fixed-step methods.
     pub next_dt: f64,
-    /// Energy the step's exponential update removed from the stiff stores beyond what its
-    /// stages booked [J] ([`crate::IntegratorKind::Etdrk4`]); 0 for the other methods.
+    /// Energy the step's exponential or implicit update removed beyond what its stages booked
+    /// [J] ([`crate::IntegratorKind::Etdrk4`], [`crate::IntegratorKind::ImplicitEuler`]); 0 for
+    /// the explicit methods.
     pub numerical_dissipation_j: f64,
 }
 

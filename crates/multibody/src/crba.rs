@@ -50,8 +50,22 @@ pub(crate) fn factorise_from_kinematics(
     model: &Model,
     ws: &mut Workspace,
 ) -> Result<(), DynamicsError> {
+    factorise_with_damping(model, None, ws)
+}
+
+/// [`factorise_from_kinematics`] of `M + h·B` for `damping_step = Some(h)`, with the damping
+/// matrix `B` in `ws.damping` (the implicit-damping dynamics); of `M` alone for `None`.
+pub(crate) fn factorise_with_damping(
+    model: &Model,
+    damping_step: Option<f64>,
+    ws: &mut Workspace,
+) -> Result<(), DynamicsError> {
     let mut m = std::mem::take(&mut ws.mass);
     mass_matrix_from_kinematics(model, ws, &mut m);
+    if let Some(h) = damping_step {
+        // B lies inside M's pattern (damping.rs), so the sum keeps the factor's sparsity.
+        m.zip_apply(&ws.damping, |mjk, bjk| *mjk += h * bjk);
+    }
     remove_locked(model, &mut m);
     let result = ltl::factorise(&mut m, model);
     ws.mass = m;

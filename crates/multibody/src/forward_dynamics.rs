@@ -3,6 +3,7 @@
 
 use nalgebra::DVector;
 
+use crate::damping::{Dampers, assemble_damping};
 use crate::kinematics::{forward_kinematics, forward_velocities};
 use crate::passive::passive_forces;
 use crate::ports::{ExternalWrench, PowerBalance, accumulate_external_wrenches, frame_port_power};
@@ -23,15 +24,17 @@ pub fn cholesky_forward_dynamics(
     forward_kinematics(model, q, ws);
     forward_velocities(model, v, ws);
     accumulate_external_wrenches(model, wrenches, ws);
-    unconstrained_from_kinematics(model, v, tau, ws)
+    unconstrained_from_kinematics(model, v, tau, None, ws)
 }
 
-/// `ws.rhs = tau − C`, factor in `ws.mass`, `ws.vdot = M⁻¹ ws.rhs` (locked DoFs removed).
+/// `ws.rhs = tau − C`, factor in `ws.mass`, `ws.vdot = M⁻¹ ws.rhs` (locked DoFs removed); with
+/// `damping_step = Some(h)` the factor and solve are those of `M + h·B` (`B` in `ws.damping`).
 /// Needs kinematics, twists and external wrenches in `ws`.
 pub(crate) fn unconstrained_from_kinematics(
     model: &Model,
     v: &DVector<f64>,
     tau: &DVector<f64>,
+    damping_step: Option<f64>,
     ws: &mut Workspace,
 ) -> Result<(), DynamicsError> {
     // Bias C(q, v) − Σ Jᵀ F_ext = RNEA with zero acceleration.
@@ -47,7 +50,7 @@ pub(crate) fn unconstrained_from_kinematics(
         };
     }
     ws.tmp = bias;
-    crate::crba::factorise_from_kinematics(model, ws)?;
+    crate::crba::factorise_with_damping(model, damping_step, ws)?;
     ws.vdot.as_mut_slice().copy_from_slice(ws.rhs.as_slice());
     ltl::solve(&ws.mass, model, &mut ws.vdot);
     Ok(())
@@ -69,7 +72,7 @@ pub fn forward_dynamics(
     check_inputs(model, q, v, tau)?;
     forward_kinematics(model, q, ws);
     forward_velocities(model, v, ws);
-    dynamics_from_kinematics(model, q, v, tau, wrenches, ws)
+    dynamics_from_kinematics(model, q, v, tau, wrenches, None, ws)
 }
 
 /// [`forward_dynamics`] for a workspace whose kinematics are already those of `(q, v)`: the
@@ -85,7 +88,29 @@ pub fn forward_dynamics_after_kinematics(
     ws: &mut Workspace,
 ) -> Result<PowerBalance, DynamicsError> {
     check_inputs(model, q, v, tau)?;
-    dynamics_from_kinematics(model, q, v, tau, wrenches, ws)
+    dynamics_from_kinematics(model, q, v, tau, wrenches, None, ws)
+}
+
+/// The implicit-damping dynamics of a step `h` (MuJoCo's `implicitfast`): as
+/// [`forward_dynamics_after_kinematics`], but `ws.vdot()` solves `(M + h·B) v̇ = f` (with the
+/// loop constraints, their Delassus matrix through the same factor), where `B` is the damping
+/// matrix of the efforts' `dampers` and of the passive joint and stop dampers ([`crate::damping_form`] reads
+/// it afterwards). `v + h·v̇` is then the linearly implicit Euler update of the damping forces.
+/// The power terms are those of `(q, v)`, as for the explicit dynamics.
+#[allow(clippy::too_many_arguments)]
+pub fn forward_dynamics_implicit_after_kinematics(
+    model: &Model,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    tau: &DVector<f64>,
+    wrenches: &[ExternalWrench],
+    dampers: Dampers<'_>,
+    h: f64,
+    ws: &mut Workspace,
+) -> Result<PowerBalance, DynamicsError> {
+    check_inputs(model, q, v, tau)?;
+    assemble_damping(model, q, v, dampers, ws);
+    dynamics_from_kinematics(model, q, v, tau, wrenches, Some(h), ws)
 }
 
 fn dynamics_from_kinematics(
@@ -94,6 +119,7 @@ fn dynamics_from_kinematics(
     v: &DVector<f64>,
     tau: &DVector<f64>,
     wrenches: &[ExternalWrench],
+    damping_step: Option<f64>,
     ws: &mut Workspace,
 ) -> Result<PowerBalance, DynamicsError> {
     check_wrenches(model, wrenches)?;
@@ -103,11 +129,12 @@ fn dynamics_from_kinematics(
     total += tau;
     accumulate_external_wrenches(model, wrenches, ws);
     // Without loops the articulated-body algorithm is the faster route (O(n) on long chains,
-    // where the LTL factor is dense); with loops the LTL factor is needed for the Delassus matrix.
-    let result = if model.nloops() == 0 {
+    // where the LTL factor is dense); with loops the LTL factor is needed for the Delassus
+    // matrix, and the implicit dynamics need it for M + h·B.
+    let result = if model.nloops() == 0 && damping_step.is_none() {
         crate::aba::aba_from_kinematics(model, v, &total, ws)
     } else {
-        unconstrained_from_kinematics(model, v, &total, ws)
+        unconstrained_from_kinematics(model, v, &total, damping_step, ws)
     };
     ws.total_tau = total;
     result?;

@@ -56,6 +56,7 @@ mod aba;
 mod builder;
 mod constrained;
 mod crba;
+mod damping;
 mod energy;
 mod error;
 mod forward_dynamics;
@@ -80,12 +81,14 @@ mod workspace;
 pub use aba::aba;
 pub use builder::ModelBuilder;
 pub use crba::mass_matrix;
+pub use damping::{BodyDamper, Dampers, damping_form};
 pub use energy::{
     Energy, first_moment_w, generalised_momentum, hamiltonian, hamiltonian_after_kinematics,
 };
 pub use error::{BuildError, DynamicsError};
 pub use forward_dynamics::{
     cholesky_forward_dynamics, forward_dynamics, forward_dynamics_after_kinematics,
+    forward_dynamics_implicit_after_kinematics,
 };
 pub use gravity_schedule::GravitySchedule;
 pub use ids::{BodyId, JointId, LoopId};
@@ -96,7 +99,10 @@ pub use loop_constraints::{ConstraintViolation, loop_wrench};
 pub use loops::{LoopKind, LoopSpec};
 pub use manifold::{config_rate, dexp_inv, retract};
 pub use model::{Baumgarte, Joint, Model};
-pub use passive::{PassivePower, passive_forces, stop_energy, stop_force, stops_potential_energy};
+pub use passive::{
+    PassivePower, passive_forces, stop_damping_slope, stop_energy, stop_force,
+    stops_potential_energy,
+};
 pub use ports::{
     Expressed, ExternalWrench, FramePort, JointPortReading, PowerBalance, frame_port_power,
     frame_twist, joint_port,

@@ -30,6 +30,19 @@ pub fn stop_force(stop: &JointStop, q: f64, qd: f64) -> (f64, f64) {
     }
 }
 
+/// `−∂F/∂q̇` of the stop force of [`stop_force`]: the damping `c` while the stop is engaged and
+/// its force not clamped, 0 otherwise [N·s/m or N·m·s/rad].
+pub fn stop_damping_slope(stop: &JointStop, q: f64, qd: f64) -> f64 {
+    let engaged = if q < stop.lower {
+        stop.stiffness * (stop.lower - q) - stop.damping * qd > 0.0
+    } else if q > stop.upper {
+        -stop.stiffness * (q - stop.upper) - stop.damping * qd < 0.0
+    } else {
+        false
+    };
+    if engaged { stop.damping } else { 0.0 }
+}
+
 /// Potential energy `½ k δ²` stored in a compliant stop [J].
 pub fn stop_energy(stop: &JointStop, q: f64) -> f64 {
     let delta = if q < stop.lower {

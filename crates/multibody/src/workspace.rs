@@ -45,6 +45,9 @@ pub struct Workspace {
     // --- joint space ---
     /// Mass matrix, overwritten in place by its LTL factor, `[nv × nv]`.
     pub(crate) mass: DMatrix<f64>,
+    /// Damping matrix `B = −∂Q/∂v` of the last implicit forward dynamics (zero outside the
+    /// ancestor pattern), `[nv × nv]`.
+    pub(crate) damping: DMatrix<f64>,
     /// Reciprocals `1 / L_kk` of the factor's diagonal (constrained solve), `[nv]`.
     pub(crate) l_inv_diag: Vec<f64>,
     /// Generalised scratch vectors, `[nv]`.
@@ -103,6 +106,7 @@ impl Workspace {
             aba_dinv: vec![Matrix6::zeros(); nb],
             a_bias: vec![Twist::zero(); nb],
             mass: DMatrix::zeros(nv, nv),
+            damping: DMatrix::zeros(nv, nv),
             l_inv_diag: vec![0.0; nv],
             rhs: DVector::zeros(nv),
             tmp: DVector::zeros(nv),

@@ -17,7 +17,7 @@
 //! [simulation]
 //! duration_s = 10.0
 //! dt_s = 1e-3                          # fixed step, or the largest adaptive step
-//! integrator = "rk4"                   # "semi-implicit-euler" | "rk4" | "dopri5" | "etdrk4"
+//! integrator = "rk4"                   # "semi-implicit-euler" | "rk4" | "dopri5" | "etdrk4" | "implicit-euler"
 //! # rtol = 1e-6, atol = 1e-9           # dopri5 only
 //! # max_relative_energy_residual = 0.1 # diverged when |energy residual| > this × energy scale
 //!

@@ -55,7 +55,7 @@ pub struct RawSimulation {
     pub duration_s: f64,
     /// Fixed step, or the largest step of the adaptive integrator [s].
     pub dt_s: f64,
-    /// `"semi-implicit-euler"`, `"rk4"`, `"dopri5"` or `"etdrk4"`.
+    /// `"semi-implicit-euler"`, `"rk4"`, `"dopri5"`, `"etdrk4"` or `"implicit-euler"`.
     pub integrator: String,
     /// Relative tolerance (dopri5).
     pub rtol: Option<f64>,

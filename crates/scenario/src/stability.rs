@@ -17,7 +17,9 @@ use crate::spec::ScenarioSpec;
 /// method picks its own step.
 pub fn oscillator_step_bound(kind: IntegratorKind) -> Option<f64> {
     match kind {
-        IntegratorKind::SemiImplicitEuler => Some(2.0),
+        // The implicit-damping method takes the contacts' springs explicitly, as semi-implicit
+        // Euler does; only their dampers are implicit.
+        IntegratorKind::SemiImplicitEuler | IntegratorKind::ImplicitEuler => Some(2.0),
         // The exponential method takes the contacts' springs explicitly, as RK4 does.
         IntegratorKind::Rk4 | IntegratorKind::Etdrk4 => Some(2.0 * std::f64::consts::SQRT_2),
         IntegratorKind::Dopri5 => None,

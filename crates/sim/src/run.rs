@@ -11,7 +11,7 @@
 //!    energy-runaway check.
 
 use nalgebra::DVector;
-use roverdyn_integrators::{IntegrateError, Integrator, IntegratorKind, IntegratorSettings};
+use roverdyn_integrators::{IntegrateError, Integrator, IntegratorSettings};
 use roverdyn_multibody::{self as mb, Model, State, Workspace};
 use roverdyn_system::{Component, ComponentStatesMut, MechanismView, PortEfforts};
 use std::sync::Arc;
@@ -286,7 +286,7 @@ impl<'m> Simulation<'m> {
             },
         )?;
         let mut columns = unique_columns(model, sys.components())?;
-        if settings.integrator.kind == IntegratorKind::Etdrk4 {
+        if settings.integrator.kind.books_numerical_dissipation() {
             push_numerical_dissipation_column(&mut columns)?;
         }
         let t_end = initial.t + settings.duration_s;
@@ -706,13 +706,14 @@ impl<'m> Simulation<'m> {
         ]);
         row.extend_from_slice(&post.signals);
         row.extend_from_slice(&post.audit_values);
-        if self.settings.integrator.kind == IntegratorKind::Etdrk4 {
+        if self.settings.integrator.kind.books_numerical_dissipation() {
             row.push(self.state.numerical_dissipation_j);
         }
     }
 
     /// H − H₀ − ∫(P_in − P_diss + P_constraint) dt + E_numerical at sample `s` [J]: the
-    /// numerical dissipation of an exponential step is its own audit term, not residual.
+    /// numerical dissipation of an exponential or implicit step is its own audit term, not
+    /// residual.
     fn residual(&self, s: &Sample, first: &Sample) -> f64 {
         let layout = self.sys.layout();
         let x = &self.state.x;
@@ -812,7 +813,7 @@ impl<'m> Simulation<'m> {
             max_abs_energy_residual_j: p.max_residual,
             max_relative_energy_residual: p.max_relative_residual,
             constraint_work_j: x[layout.audit(Audit::ConstraintWork)],
-            numerical_dissipation_j: (self.settings.integrator.kind == IntegratorKind::Etdrk4)
+            numerical_dissipation_j: (self.settings.integrator.kind.books_numerical_dissipation())
                 .then_some(self.state.numerical_dissipation_j),
             max_loop_violation_m: p.max_loop_m,
             max_loop_violation_rad: p.max_loop_rad,

@@ -26,8 +26,8 @@ pub struct SimState {
     pub discrete: Vec<f64>,
     /// The terrain's changing state, shared by the contacts.
     pub terrain: TerrainState,
-    /// Energy the exponential integrator's updates removed from the stiff stores beyond what
-    /// their stages booked, summed over the steps [J]
+    /// Energy the exponential or implicit integrator's updates removed (from the stiff stores;
+    /// by the implicit dampers) beyond what their stages booked, summed over the steps [J]
     /// (`integrators::StepInfo::numerical_dissipation_j`); 0 with the explicit methods. Not an
     /// entry of `x`, which the adaptive method's error norm runs over.
     pub numerical_dissipation_j: f64,

@@ -151,13 +151,17 @@ impl<'m> AssembledSystem<'m> {
     }
 
     /// The rates at `(t, q, x)` with the discrete and terrain states fixed: the stages
-    /// kinematics → contacts → component forces → dynamics.
+    /// kinematics → contacts → component forces → dynamics. With `damping_step = Some(h)` the
+    /// components add their dampers and the accelerations are the implicit-damping ones of a
+    /// step `h` (`(M + h·B) v̇ = f`).
+    #[allow(clippy::too_many_arguments)]
     fn rates_at(
         &mut self,
         t: f64,
         q: &DVector<f64>,
         x: &DVector<f64>,
         frozen: (&[f64], &TerrainState),
+        damping_step: Option<f64>,
         dq: &mut DVector<f64>,
         dx: &mut DVector<f64>,
     ) {
@@ -166,6 +170,7 @@ impl<'m> AssembledSystem<'m> {
         mb::config_rate(self.model, q, &self.v, dq);
         self.ws.set_time(self.model, t);
         self.efforts.clear();
+        self.efforts.request_dampers(damping_step.is_some());
         let (supplied, dissipated) = if self.components.is_empty() {
             (0.0, 0.0)
         } else {
@@ -176,7 +181,7 @@ impl<'m> AssembledSystem<'m> {
             self.component_stage(t, q, x, frozen, dx)
         };
         let start = self.timer.start();
-        self.dynamics_stage(q, supplied, dissipated, dx);
+        self.dynamics_stage(q, supplied, dissipated, damping_step, dx);
         if let Some(s) = self.model.gravity_schedule() {
             // The dynamics ran the kinematics of q: the first moments are those of this state.
             dx[self.layout.audit(Audit::Supplied)] += schedule_power(self.model, s, t, &self.ws);
@@ -232,28 +237,51 @@ impl<'m> AssembledSystem<'m> {
         (supplied, dissipated)
     }
 
-    /// Stage dynamics: the mechanism's accelerations under the efforts, and the audit rates.
+    /// Stage dynamics: the mechanism's accelerations under the efforts (implicit in the
+    /// dampers for `damping_step = Some(h)`), and the audit rates.
     fn dynamics_stage(
         &mut self,
         q: &DVector<f64>,
         supplied: f64,
         dissipated: f64,
+        damping_step: Option<f64>,
         dx: &mut DVector<f64>,
     ) {
-        // The component stage already ran the kinematics of this (q, v).
-        let dynamics = if self.components.is_empty() {
-            mb::forward_dynamics
-        } else {
-            mb::forward_dynamics_after_kinematics
+        let (model, v, e) = (self.model, &self.v, &self.efforts);
+        let result = match damping_step {
+            None if self.components.is_empty() => {
+                mb::forward_dynamics(model, q, v, &e.tau, &e.wrenches, &mut self.ws)
+            }
+            // The component stage already ran the kinematics of this (q, v).
+            None => mb::forward_dynamics_after_kinematics(
+                model,
+                q,
+                v,
+                &e.tau,
+                &e.wrenches,
+                &mut self.ws,
+            ),
+            Some(h) => {
+                if self.components.is_empty() {
+                    mb::forward_kinematics(model, q, &mut self.ws);
+                    mb::forward_velocities(model, v, &mut self.ws);
+                }
+                mb::forward_dynamics_implicit_after_kinematics(
+                    model,
+                    q,
+                    v,
+                    &e.tau,
+                    &e.wrenches,
+                    mb::Dampers {
+                        bodies: &e.dampers,
+                        joints: &e.joint_dampers,
+                    },
+                    h,
+                    &mut self.ws,
+                )
+            }
         };
-        match dynamics(
-            self.model,
-            q,
-            &self.v,
-            &self.efforts.tau,
-            &self.efforts.wrenches,
-            &mut self.ws,
-        ) {
+        match result {
             Ok(p) => {
                 dx.rows_mut(0, self.model.nv()).copy_from(self.ws.vdot());
                 dx[self.layout.audit(Audit::Supplied)] = supplied;
@@ -318,7 +346,27 @@ impl ManifoldOde for Stepping<'_, '_> {
         dx: &mut DVector<f64>,
     ) {
         self.sys
-            .rates_at(t, q, x, (self.discrete, self.terrain), dq, dx);
+            .rates_at(t, q, x, (self.discrete, self.terrain), None, dq, dx);
+    }
+
+    /// The implicit-damping rates: the components' dampers and the joints' passive ones folded
+    /// into the mass matrix, `(M + h·B) v̇ = f`.
+    fn rates_implicit(
+        &mut self,
+        t: f64,
+        q: &DVector<f64>,
+        x: &DVector<f64>,
+        h: f64,
+        dq: &mut DVector<f64>,
+        dx: &mut DVector<f64>,
+    ) -> bool {
+        self.sys
+            .rates_at(t, q, x, (self.discrete, self.terrain), Some(h), dq, dx);
+        true
+    }
+
+    fn damping_form(&self, a: &[f64], b: &[f64]) -> f64 {
+        mb::damping_form(&self.sys.ws, a, b)
     }
 
     fn retract(&self, q: &DVector<f64>, dq: &DVector<f64>, out: &mut DVector<f64>) {

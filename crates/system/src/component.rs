@@ -10,7 +10,7 @@
 
 use crate::terrain_state::TerrainState;
 use nalgebra::DVector;
-use roverdyn_multibody::{ExternalWrench, FramePort, Model, Workspace};
+use roverdyn_multibody::{BodyDamper, ExternalWrench, FramePort, Model, Workspace};
 use roverdyn_spatial::Twist;
 
 /// What a component may read of the mechanism during one evaluation. Forward kinematics and
@@ -43,6 +43,16 @@ pub struct PortEfforts {
     pub tau: DVector<f64>,
     /// Wrenches at frame ports.
     pub wrenches: Vec<ExternalWrench>,
+    /// The dampers beside the wrenches, `D = −∂F_W/∂V_WB_W` of a port's wrench with respect
+    /// to its body's twist (world, at the world origin), for the implicit-damping integrator.
+    /// Components add them only when [`PortEfforts::dampers_requested`]; a component that adds
+    /// none has its forces taken explicitly.
+    pub dampers: Vec<BodyDamper>,
+    /// The joint ports' dampers beside `tau`, `−∂τ_k/∂v_k` [N·m·s/rad or N·s/m], length nv;
+    /// added to as `dampers` are.
+    pub joint_dampers: DVector<f64>,
+    /// Whether this evaluation is an implicit one that reads `dampers`.
+    dampers_requested: bool,
 }
 
 impl PortEfforts {
@@ -51,13 +61,28 @@ impl PortEfforts {
         Self {
             tau: DVector::zeros(nv),
             wrenches: Vec::new(),
+            dampers: Vec::new(),
+            joint_dampers: DVector::zeros(nv),
+            dampers_requested: false,
         }
     }
 
-    /// Forgets all efforts, keeping the allocations.
+    /// Forgets all efforts, keeping the allocations (and whether dampers are requested).
     pub fn clear(&mut self) {
         self.tau.fill(0.0);
         self.wrenches.clear();
+        self.dampers.clear();
+        self.joint_dampers.fill(0.0);
+    }
+
+    /// Asks the components of the next evaluations to add their dampers, or not.
+    pub fn request_dampers(&mut self, on: bool) {
+        self.dampers_requested = on;
+    }
+
+    /// Whether the evaluation wants the components' dampers beside their efforts.
+    pub fn dampers_requested(&self) -> bool {
+        self.dampers_requested
     }
 }
 

@@ -44,6 +44,12 @@ impl WongReeceModel {
         })
     }
 
+    /// The normal damper `d` of `Fz = F_soil + d ż` [N·s/m]: the normal force's slope in the
+    /// penetration rate while it pushes (the soil laws themselves have no rate term).
+    pub fn normal_damping_n_s_per_m(&self) -> f64 {
+        self.normal_damping_n_s_per_m
+    }
+
     /// Forces for the current input and state. The returned `axle_moment_nm` is the part of the
     /// soil's moment about the axle not already produced by `force_n` acting at the contact
     /// point, so that `force_n` at the contact point plus `axle_moment_nm` is the full wrench.
