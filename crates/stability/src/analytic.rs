@@ -1,12 +1,15 @@
 //! The quasi-static prediction set beside the simulated angle (issue: "with the passive pivots
 //! taken into account"): the stability variant's rover as `roverdyn-statics` sees it, at its
 //! initial configuration, every wheel a point support on the plane at its centre less its
-//! radius along the plane's normal. The variant's drive and steer joints are locked in the
-//! model itself, so the statics holds them without being told.
+//! radius along the plane's normal, on the variant's stuck normal and tangential contact
+//! springs (the statics' `compliance`: the simulation's wheels are locked and held by friction
+//! μ = 4 on those springs, so their tangential forces are shared as the springs share them, not
+//! along gravity). The variant's drive and steer joints are locked in the model itself, so the
+//! statics holds them without being told.
 
 use crate::variant::Rover;
 use nalgebra::Vector3;
-use roverdyn_statics::{StandingRover, Support, tipover};
+use roverdyn_statics::{ContactSprings, StandingRover, Support, tipover};
 use roverdyn_units::{deg_from_rad, rad_from_deg};
 
 /// The prediction at one heading.
@@ -33,6 +36,20 @@ pub fn predict(rover: &Rover, heading_deg: f64) -> Result<Prediction, String> {
             let body = model
                 .body_by_name(&w.body)
                 .ok_or_else(|| format!("wheel `{name}`: no body `{}`", w.body))?;
+            let springs = match (
+                w.normal_stiffness_n_per_m,
+                w.tangential_stiffness_n_per_m,
+                w.friction_coefficient,
+            ) {
+                (Some(normal_n_per_m), Some(tangential_n_per_m), Some(friction_coefficient)) => {
+                    ContactSprings {
+                        normal_n_per_m,
+                        tangential_n_per_m,
+                        friction_coefficient,
+                    }
+                }
+                _ => return Err(format!("wheel `{name}`: the variant gave it no springs")),
+            };
             Ok(Support::sphere_on_plane(
                 model,
                 q,
@@ -41,7 +58,8 @@ pub fn predict(rover: &Rover, heading_deg: f64) -> Result<Prediction, String> {
                 Vector3::from(w.center_m),
                 w.radius_m,
                 Vector3::z(),
-            ))
+            )
+            .on_springs(springs))
         })
         .collect::<Result<Vec<_>, String>>()?;
     let standing = StandingRover {

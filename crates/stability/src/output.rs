@@ -6,10 +6,16 @@
 //! - `com_heights_m`: the centre-of-mass heights, in order.
 //! - `tipover_deg`, `first_liftoff`, `status`: with one height, one entry per heading; with
 //!   several, one array per height, each with one entry per heading. `tipover_deg` entries are
-//!   numbers or `null` (not found: see `status`), `first_liftoff` entries lists of wheel names.
+//!   numbers or `null` (not found: see `status`), `first_liftoff` entries lists of wheel names
+//!   in the scenario's wheel order. The grouping rule: the wheels whose normal load first
+//!   reaches zero on the bracketing ramp at a slope within `search::TOGETHER_DEG` (0.1°) of the
+//!   first wheel's (the ramp's samples are 0.05° apart, so a pair a symmetry unloads at once
+//!   is one entry).
 //! - `analytic_tipover_deg`, `analytic_first_liftoff`: the quasi-static prediction
 //!   (`crate::analytic`, `roverdyn-statics`) in the same shapes as `tipover_deg` and
-//!   `first_liftoff`.
+//!   `first_liftoff`; its grouping is the same window on the slope at which each wheel's
+//!   predicted load reaches zero (wheels that would reach zero within 0.1° above the first
+//!   lift with it), in the order they lift.
 //! - `wheels`: the contact wheels' names (the order of each result's `liftoff_deg`).
 //! - `margin`: with a requirement, `{ "requirement_deg", "below": [{ heading_deg,
 //!   com_height_m, tipover_deg, short_by_deg }] }`, else `null`.

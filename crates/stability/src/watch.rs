@@ -12,7 +12,7 @@ use roverdyn_sim::{OutputError, Recorder, RunInfo, SampleRow, Summary};
 /// at ±15°) plus the contact springs' millimetres; past that, the CoM has left the support
 /// and nothing turns it back. Tipping then accelerates (an inverted pendulum), so the
 /// threshold's exact value moves the detection time, not the verdict.
-pub const TIP_ROTATION_RAD: f64 = std::f64::consts::PI / 6.0;
+pub const TIP_ROTATION_RAD: f64 = roverdyn_statics::TIP_ROTATION_RAD;
 
 /// How far the root body may move from its start while the rover stands [m]: 5 cm. A
 /// standing rover moves by its springs' deflections (millimetres); one that slides or falls

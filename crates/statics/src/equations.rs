@@ -17,9 +17,13 @@ use roverdyn_multibody::{BodyId, Model, Workspace, forward_kinematics, point_jac
 use crate::Support;
 use crate::motions::{admissible_motions, unlocked_dofs};
 
-/// The equations' gravity-independent factors, `[nmotions × 3]` each.
+/// The equations' gravity-independent factors, `[nmotions × 3]` each, and the motions.
 #[derive(Clone, Debug)]
 pub(crate) struct Equations {
+    /// The unlocked DoFs, ascending.
+    dofs: Vec<usize>,
+    /// `B`: the admissible motions in the rates of `dofs`, `[ndofs × nmotions]`.
+    basis: DMatrix<f64>,
     /// `Bᵀ J_iᵀ` per support: column i of A is this times `u`.
     support_rows: Vec<DMatrix<f64>>,
     /// `Bᵀ J_mᵀ`: `b = −` this times `g`.
@@ -36,7 +40,8 @@ impl Equations {
     ) -> Self {
         let mut ws = Workspace::new(model);
         let dofs = unlocked_dofs(model, locked);
-        let basis_t = admissible_motions(model, q, &dofs, &mut ws).transpose();
+        let basis = admissible_motions(model, q, &dofs, &mut ws);
+        let basis_t = basis.transpose();
         let mut jac = DMatrix::zeros(3, model.nv());
         let support_rows = supports
             .iter()
@@ -56,9 +61,23 @@ impl Equations {
             }
         }
         Self {
-            support_rows,
             weight_rows: &basis_t * first_moment.select_columns(&dofs).transpose(),
+            support_rows,
+            dofs,
+            basis,
         }
+    }
+
+    /// The loads of the supports `active` on their springs at gravity `g_w`, and the
+    /// generalised force no spring balances (see [`crate::compliance`]).
+    pub(crate) fn spring_loads(
+        &self,
+        supports: &[Support],
+        active: &[usize],
+        g_w: &Vector3<f64>,
+    ) -> (Vec<f64>, DVector<f64>) {
+        let f = &self.weight_rows * g_w;
+        crate::compliance::spring_loads(supports, &self.support_rows, active, &f)
     }
 
     /// `A` (columns for the supports in `active`, in that order) and `b` at gravity `g_w`.
@@ -74,5 +93,17 @@ impl Equations {
             a.column_mut(c).copy_from(&(&self.support_rows[i] * up));
         }
         (a, -(&self.weight_rows * g_w))
+    }
+
+    /// The joint rates `[nv]` (zero at the locked DoFs) of the admissible motion `z` =
+    /// `unbalanced` (see `Balance::unbalanced`): gravity does the work `|z|² > 0` on it and
+    /// nothing the supports carry opposes it, so it is the way an unbalanced rover goes.
+    pub(crate) fn descent(&self, unbalanced: &DVector<f64>, nv: usize) -> DVector<f64> {
+        let mut v = DVector::zeros(nv);
+        let z = &self.basis * unbalanced;
+        for (k, &d) in self.dofs.iter().enumerate() {
+            v[d] = z[k];
+        }
+        v
     }
 }

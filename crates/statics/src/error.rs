@@ -50,6 +50,16 @@ pub enum StaticsError {
         /// The value as given.
         value: Vec<f64>,
     },
+    /// Some supports have springs and some do not.
+    #[error(
+        "{on_springs} of the {supports} supports stand on springs: give every support springs or none"
+    )]
+    MixedSupports {
+        /// Supports with springs.
+        on_springs: usize,
+        /// All supports.
+        supports: usize,
+    },
     /// The model's bodies have no mass, so there is no weight to carry.
     #[error("the rover's bodies have no mass, so there is no weight to carry")]
     NoMass,

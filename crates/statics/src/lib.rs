@@ -7,9 +7,9 @@
 //! at which θ does it lose its support, and in which order do the wheels lift off?
 //!
 //! # The model
-//! - Quasi-static and rigid: the configuration q is the one given, at every slope; tilting
-//!   gravity by θ is the same experiment as tilting the ground.
-//! - Every contact force is parallel to gravity, `N_i u` with `u = −g/|g|` and `N_i ≥ 0`. This
+//! - Quasi-static: the configuration q is the one given until a stop re-seats the rover (see
+//!   below); tilting gravity by θ is the same experiment as tilting the ground.
+//! - Without springs, every contact force is parallel to gravity, `N_i u` with `u = −g/|g|` and `N_i ≥ 0`. This
 //!   is the limit of every contact working at the same friction utilisation (wheels locked,
 //!   friction high, as in the seed's §4.1), and it is what makes a passive bogie's resultant
 //!   pass through its pivot axis: a bogie acts on the chassis at its pivot axis projected along
@@ -26,24 +26,37 @@
 //!   = 6 equations for 6 wheels) has unique loads; an indeterminate one gets the least-norm
 //!   loads ([`loads`] explains why that is the equal-stiffness compliant answer for a rigid
 //!   chassis).
-//! - As θ grows, a load reaches zero and that wheel lifts. Every passive joint on its path to
-//!   the root then runs to its stop and is held; the configuration is not updated by that
-//!   rotation (the approximation: the stops' travel is small against the rover). The search
-//!   continues until the wheels still down cannot balance the weight with loads ≥ 0: that θ is
-//!   the tip-over angle ([`tipover`]), found to 1e-9 rad by bisection.
+//! - On contact springs ([`Support::on_springs`], [`ContactSprings`]): the wheels are stuck on
+//!   linear normal and tangential springs with Coulomb's limit, and the loads are the
+//!   small-displacement equilibrium of the mechanism on them (`compliance`). That is the
+//!   simulated stability experiment's own contact; for a mechanism whose pivots stand above
+//!   the ground it shares the tangential forces differently from the rule above, and so the
+//!   normal loads.
+//! - As θ grows, a load reaches zero and that wheel lifts (with every wheel whose load would
+//!   reach zero within 0.1° more). If the wheels still down cannot hold the rover, it moves
+//!   along the motion gravity drives until a passive joint meets its stop, which then holds it
+//!   at its limit; the rover is re-seated on its wheels in that shape (contact points moving
+//!   round the rims) and the sweep goes on (`stance`). A passive joint with no wheel down
+//!   beyond it, or with no stop, is held where it is. The slope at which no stop catches the
+//!   rover before its chassis has turned [`TIP_ROTATION_RAD`] is the tip-over angle
+//!   ([`tipover`]), edges found to 1e-9 rad by bisection.
 //!
 //! # API
 //! [`loads`] at one gravity, [`tipover`] at one heading; [`Support::sphere_on_plane`] places a
 //! sphere wheel's contact point (its centre minus r n).
 
+mod compliance;
 mod equations;
 mod error;
 mod loads;
 mod motions;
 mod rover;
+mod stance;
 mod tipover;
 
+pub use compliance::ContactSprings;
 pub use error::StaticsError;
 pub use loads::loads;
 pub use rover::{StandingRover, Support};
+pub use stance::TIP_ROTATION_RAD;
 pub use tipover::{Liftoff, TipoverPrediction, tipover};

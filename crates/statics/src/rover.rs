@@ -4,16 +4,26 @@ use nalgebra::{DVector, Vector3};
 use roverdyn_multibody::{BodyId, JointId, Model, Workspace, forward_kinematics};
 
 use crate::StaticsError;
+use crate::compliance::ContactSprings;
 
-/// A point where the ground carries the rover: a wheel's contact point, fixed in `body`.
+/// A point where the ground carries the rover: a sphere wheel's contact point on a plane.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Support {
     /// The wheel's name (the contact wheel's `name`, e.g. `wheel_rl`), used in outputs.
     pub name: String,
-    /// The body the point is fixed in (the wheel).
+    /// The body the wheel is fixed in.
     pub body: BodyId,
     /// The contact point in the world at the standing configuration [m].
     pub point_w: Vector3<f64>,
+    /// The wheel's centre in the body's frame [m].
+    pub centre_b: Vector3<f64>,
+    /// The wheel's radius [m].
+    pub radius_m: f64,
+    /// The plane's outward unit normal in the world.
+    pub normal_w: Vector3<f64>,
+    /// The wheel's contact springs, if it stands on springs (see [`crate::compliance`]);
+    /// without them its load is along gravity. All supports of a rover have them or none.
+    pub springs: Option<ContactSprings>,
 }
 
 impl Support {
@@ -31,12 +41,36 @@ impl Support {
     ) -> Self {
         let mut ws = Workspace::new(model);
         forward_kinematics(model, q, &mut ws);
-        let centre_w = ws.body_pose(body).transform_point(&centre_b);
-        Self {
+        let mut support = Self {
             name: name.into(),
             body,
-            point_w: centre_w - radius_m * normal_w.normalize(),
-        }
+            point_w: Vector3::zeros(),
+            centre_b,
+            radius_m,
+            normal_w: normal_w.normalize(),
+            springs: None,
+        };
+        support.point_w = support.contact_point_w(&ws);
+        support
+    }
+
+    /// The same support on the contact springs `springs`.
+    pub fn on_springs(mut self, springs: ContactSprings) -> Self {
+        self.springs = Some(springs);
+        self
+    }
+
+    /// The contact point at the kinematics in `ws`: the wheel's centre less `r n`. As the wheel
+    /// turns with its body the point moves round its rim.
+    pub(crate) fn contact_point_w(&self, ws: &Workspace) -> Vector3<f64> {
+        ws.body_pose(self.body).transform_point(&self.centre_b) - self.radius_m * self.normal_w
+    }
+
+    /// How far the wheel stands off its plane [m] (negative: into it) at the kinematics in
+    /// `ws`, the plane being the one it touched at the standing configuration.
+    pub(crate) fn clearance_m(&self, ws: &Workspace, standing: &Support) -> f64 {
+        self.normal_w
+            .dot(&(self.contact_point_w(ws) - standing.point_w))
     }
 }
 
@@ -81,6 +115,37 @@ impl StandingRover<'_> {
                     point_w: s.point_w.into(),
                 });
             }
+        }
+        let on_springs = self.supports.iter().filter(|s| s.springs.is_some()).count();
+        if on_springs != 0 && on_springs != self.supports.len() {
+            return Err(StaticsError::MixedSupports {
+                on_springs,
+                supports: self.supports.len(),
+            });
+        }
+        if let Some(s) = self.supports.iter().find(|s| {
+            s.springs.is_some_and(|k| {
+                let values = [
+                    k.normal_n_per_m,
+                    k.tangential_n_per_m,
+                    k.friction_coefficient,
+                ];
+                !values.iter().all(|x| x.is_finite() && *x > 0.0)
+            })
+        }) {
+            return Err(StaticsError::BadInput {
+                what: "contact springs",
+                value: s
+                    .springs
+                    .map(|k| {
+                        vec![
+                            k.normal_n_per_m,
+                            k.tangential_n_per_m,
+                            k.friction_coefficient,
+                        ]
+                    })
+                    .unwrap_or_default(),
+            });
         }
         if let Some(j) = self.locked.iter().find(|j| j.0 >= model.joints().len()) {
             return Err(StaticsError::UnknownJoint {

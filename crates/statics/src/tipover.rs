@@ -1,20 +1,19 @@
 //! The slope at which a rover loses its support at one heading, and the order its wheels lift.
 //!
-//! The slope θ rises at heading ψ with the configuration fixed. The loads follow the least-norm
-//! balance of the wheels still down ([`crate::loads`]); where one reaches zero (found by a scan
-//! in steps of [`SCAN_STEP_RAD`] and bisection to [`BISECTION_TOL_RAD`]) the wheels whose loads
-//! go negative just past it lift. Every passive joint on a lifted wheel's path to the root then
-//! runs to its stop and is held (the configuration is not updated by that rotation: the stops'
-//! travel is taken as small). The search goes on from there until the wheels still down cannot
-//! balance the weight with non-negative loads: that slope is the tip-over angle.
+//! The slope θ rises at heading ψ. The loads follow the least-norm balance of the wheels still
+//! down ([`crate::loads`]); where one reaches zero (found by a scan in steps of
+//! [`SCAN_STEP_RAD`] and bisection to [`BISECTION_TOL_RAD`]) the wheels whose loads go negative
+//! just past it lift. The rover then moves, at that slope, along the motion its remaining
+//! wheels cannot hold, until a passive joint meets its stop and is held there and the rover,
+//! re-seated on its wheels in that shape, stands again ([`crate::stance`]). The sweep goes on
+//! from there; the slope at which no stop catches it (the chassis turns past
+//! [`crate::TIP_ROTATION_RAD`]) is the tip-over angle.
 
 use nalgebra::Vector3;
-use roverdyn_multibody::{
-    BodyId, GravitySchedule, JointKind, Model, Workspace, forward_kinematics,
-};
+use roverdyn_multibody::{GravitySchedule, Workspace, forward_kinematics};
 
-use crate::equations::Equations;
-use crate::loads::{Balance, Scale, Verdict, check_gravity, pulling_error, unbalanced_error};
+use crate::loads::{Scale, Verdict, check_gravity, pulling_error, unbalanced_error};
+use crate::stance::{Settled, Stance, root_body};
 use crate::{StandingRover, StaticsError};
 
 /// The scan's step [rad] (0.25°): a load that dips below zero and recovers within it would be
@@ -28,8 +27,9 @@ const BISECTION_TOL_RAD: f64 = 1e-9;
 /// uncertainty, and small enough that no other wheel's load changes sign on the way.
 const PROBE_RAD: f64 = 1e-6;
 
-/// Wheels that lift within this slope of each other [rad] count as lifting together
-/// (0.1°, the convention shared with `roverdyn stability`).
+/// Wheels whose loads reach zero within this slope of the first [rad] lift together (0.1°, the
+/// convention shared with `roverdyn stability`): a pair that a symmetry unloads at once is not
+/// split by round-off.
 const TOGETHER_RAD: f64 = 0.1 * std::f64::consts::PI / 180.0;
 
 /// The steepest slope searched [rad]: at 90° gravity lies in the ground plane.
@@ -55,84 +55,15 @@ pub struct TipoverPrediction {
     /// The lift-offs up to the tip-over, in order; the first is where the rover first loses a
     /// support with every passive joint free.
     pub liftoffs: Vec<Liftoff>,
+    /// The 1-DoF joints' coordinates [rad or m] in the last shape that stood, by name.
+    pub joints_at_tipover: Vec<(String, f64)>,
 }
 
-/// The slope sweep's state: which wheels are down and which joints are held.
-struct Stance<'r, 'a> {
-    rover: &'r StandingRover<'a>,
-    held: Vec<bool>,
-    down: Vec<usize>,
-    equations: Equations,
-}
-
-impl<'r, 'a> Stance<'r, 'a> {
-    fn new(rover: &'r StandingRover<'a>) -> Self {
-        let held = rover.initial_locks();
-        let equations = Equations::new(rover.model, rover.q, &rover.supports, &held);
-        Self {
-            rover,
-            held,
-            down: (0..rover.supports.len()).collect(),
-            equations,
-        }
-    }
-
-    fn balance(&self, g_w: &Vector3<f64>) -> Balance {
-        Balance::of(&self.equations, &self.down, g_w)
-    }
-
-    /// Lifts the active supports at `indices` (into `down`), holds the passive joints on their
-    /// paths to the root, and returns the lift-off at `slope_rad`.
-    fn lift(&mut self, indices: &[usize], slope_rad: f64) -> Liftoff {
-        let lifted: Vec<usize> = indices.iter().map(|&i| self.down[i]).collect();
-        let model = self.rover.model;
-        let mut held_joints = Vec::new();
-        for &s in &lifted {
-            for j in passive_path(model, self.rover.supports[s].body) {
-                if !self.held[j] {
-                    self.held[j] = true;
-                    held_joints.push(model.joints()[j].name.clone());
-                }
-            }
-        }
-        self.down.retain(|s| !lifted.contains(s));
-        self.equations = Equations::new(model, self.rover.q, &self.rover.supports, &self.held);
-        Liftoff {
-            slope_rad,
-            names: lifted
-                .iter()
-                .map(|&s| self.rover.supports[s].name.clone())
-                .collect(),
-            held_joints,
-        }
-    }
-}
-
-/// The revolute and prismatic joints on the path from `body` to the root.
-fn passive_path(model: &Model, body: BodyId) -> Vec<usize> {
-    let mut out = Vec::new();
-    let mut b = Some(body);
-    while let Some(body) = b {
-        let j = model.joint_of_body(body);
-        if matches!(
-            model.joint(j).kind,
-            JointKind::Revolute { .. } | JointKind::Prismatic { .. }
-        ) {
-            out.push(j.0);
-        }
-        b = model.body_parent(body);
-    }
-    out
-}
-
-/// The yaw of the root body (the child of the first free joint on the world) [rad]: headings
-/// are measured from its forward axis +x. Zero for a model without one.
+/// The yaw of the root body (the chassis, see [`root_body`]) [rad]: headings are measured from
+/// its forward axis +x. Zero for a model without one.
 fn root_yaw(rover: &StandingRover<'_>) -> f64 {
     let model = rover.model;
-    let Some(root) = (0..model.nbodies()).map(BodyId).find(|&b| {
-        model.body_parent(b).is_none()
-            && model.joint(model.joint_of_body(b)).kind == JointKind::Free
-    }) else {
+    let Some(root) = root_body(model) else {
         return 0.0;
     };
     let mut ws = Workspace::new(model);
@@ -170,29 +101,27 @@ pub fn tipover(
         Verdict::Unbalanced => return Err(unbalanced_error(&level)),
     }
     let mut liftoffs: Vec<Liftoff> = Vec::new();
-    let mut slope = 0.0;
+    // The last slope that stood, and the slope the rover is settled at.
+    let (mut edge, mut slope) = (0.0, 0.0);
+    let mut shape = stance.joint_angles();
     loop {
-        let here = stance.balance(&gravity_at(slope));
-        match here.verdict(&scale) {
-            Verdict::Unbalanced => break,
-            Verdict::Pulls(p) => record(&mut liftoffs, stance.lift(&p, slope)),
-            Verdict::Stands => {
-                let edge = find_edge(slope, |s| stands(&stance, &scale, &gravity_at(s)))?;
-                let past = stance.balance(&gravity_at(edge + PROBE_RAD));
-                slope = edge;
-                match past.verdict(&scale) {
-                    Verdict::Pulls(p) => record(&mut liftoffs, stance.lift(&p, edge)),
-                    _ => break,
-                }
-            }
-        }
-        if stance.down.is_empty() {
+        let mut lifted = |l: Liftoff| record(&mut liftoffs, l);
+        if stance.settle(&gravity_at(slope), &scale, edge, &mut lifted) == Settled::Tipped {
             break;
         }
+        shape = stance.joint_angles();
+        edge = find_edge(slope, |s| stands(&stance, &scale, &gravity_at(s)))?;
+        // The wheels whose loads reach zero within TOGETHER_RAD of the edge lift together.
+        let window = stance.balance(&gravity_at(edge + TOGETHER_RAD));
+        if let Verdict::Pulls(p) = window.verdict(&scale) {
+            record(&mut liftoffs, stance.lift(&p, edge));
+        }
+        slope = edge + PROBE_RAD;
     }
     Ok(TipoverPrediction {
-        tipover_rad: slope,
+        tipover_rad: edge,
         liftoffs,
+        joints_at_tipover: shape,
     })
 }
 
@@ -232,7 +161,12 @@ fn find_edge(from: f64, stands: impl Fn(f64) -> bool) -> Result<f64, StaticsErro
 fn record(liftoffs: &mut Vec<Liftoff>, next: Liftoff) {
     match liftoffs.last_mut() {
         Some(last) if next.slope_rad - last.slope_rad <= TOGETHER_RAD => {
-            last.names.extend(next.names);
+            // A wheel that touched down and lifted again inside the window is named once.
+            for n in next.names {
+                if !last.names.contains(&n) {
+                    last.names.push(n);
+                }
+            }
             last.held_joints.extend(next.held_joints);
         }
         _ => liftoffs.push(next),

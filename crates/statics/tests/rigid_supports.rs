@@ -7,7 +7,7 @@ mod common;
 
 use common::{G, centre_of_mass, rigid_vehicle, total_mass};
 use nalgebra::Vector3;
-use roverdyn_statics::{StaticsError, loads, tipover};
+use roverdyn_statics::{ContactSprings, StaticsError, loads, tipover};
 
 /// The bisection locates edges to 1e-9 rad and the zero thresholds are 1e-9 of the weight, so
 /// a closed form is met to far better than this; 1e-6 rad would still fail on any real error
@@ -214,4 +214,71 @@ fn a_wheel_free_to_roll_cannot_hold_the_rover_on_a_slope() {
     // Any slope along the wheel's travel: loads along gravity cannot stop it rolling.
     let got = tipover(&rover, 0.0).unwrap();
     assert!(got.tipover_rad < 1e-6, "{got:?}");
+}
+
+/// On stuck contact springs with Coulomb friction the box tips where it does with its loads
+/// along gravity: the tangential forces act on the ground, so they have no moment about the
+/// ground edge it tips over, whatever share each wheel takes (`compliance`). μ = 4 is the
+/// stability study's; at these slopes (≤ 62°) the downhill pair needs tan θ < 2 of it.
+#[test]
+fn a_box_on_contact_springs_tips_at_the_same_closed_form() {
+    let (a, b) = (0.6, 0.45);
+    let mut rig = rigid_vehicle(
+        120.0,
+        Vector3::new(0.0, 0.0, 0.7),
+        &[
+            ("fl", [a, b]),
+            ("fr", [a, -b]),
+            ("rl", [-a, b]),
+            ("rr", [-a, -b]),
+        ],
+        3.0,
+        0.15,
+    );
+    let springs = ContactSprings {
+        normal_n_per_m: 3.2e5,
+        tangential_n_per_m: 3.2e5,
+        friction_coefficient: 4.0,
+    };
+    rig.supports = rig
+        .supports
+        .into_iter()
+        .map(|s| s.on_springs(springs))
+        .collect();
+    let h = centre_of_mass(&rig).z;
+    for k in HEADINGS_DEG {
+        let psi = heading_rad(k);
+        let d = (a / psi.cos().abs()).min(b / psi.sin().abs());
+        let expected = (d / h).atan();
+        let got = tipover(&rig.rover(), psi).unwrap();
+        assert!(
+            (got.tipover_rad - expected).abs() < ANGLE_TOL_RAD,
+            "heading {}°: {} rad, expected {expected} rad",
+            15 * k,
+            got.tipover_rad
+        );
+    }
+}
+
+#[test]
+fn supports_with_and_without_springs_are_refused() {
+    let mut rig = rigid_vehicle(
+        10.0,
+        Vector3::new(0.0, 0.0, 0.3),
+        &[("a", [0.5, 0.5]), ("b", [0.5, -0.5]), ("c", [-0.5, 0.0])],
+        1.0,
+        0.1,
+    );
+    rig.supports[0] = rig.supports[0].clone().on_springs(ContactSprings {
+        normal_n_per_m: 1e5,
+        tangential_n_per_m: 1e5,
+        friction_coefficient: 1.0,
+    });
+    assert_eq!(
+        tipover(&rig.rover(), 0.0).unwrap_err(),
+        StaticsError::MixedSupports {
+            on_springs: 1,
+            supports: 3
+        }
+    );
 }
