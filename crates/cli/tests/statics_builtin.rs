@@ -76,7 +76,15 @@ fn type_e_stands_on_level_ground_as_its_hand_statics_says_and_lifts_its_rear_whe
         );
     }
     let downslope = tipover(&rover, 0.0).unwrap();
-    assert_eq!(downslope.liftoffs[0].names, ["wheel_rl", "wheel_rr"]);
+    // The rear wheels lift first (a group's names keep the order of lifting). The balance below
+    // tips the rover at the very slope where the rears unload, so the middles unload at that
+    // slope too and may fall in the same 0.1° group, after the rears; never a front wheel.
+    let first = &downslope.liftoffs[0].names;
+    assert_eq!(first[..2], ["wheel_rl", "wheel_rr"], "{first:?}");
+    assert!(
+        first[2..].iter().all(|n| n.starts_with("wheel_m")),
+        "{first:?}"
+    );
     // The chassis with the rear bogie balances about the side pivots' axis (x 0.325 m, z 0.25 m)
     // when the rear wheels unload: Σ m (x + z tan θ) = M (0.325 + 0.25 tan θ) over the chassis
     // (234 kg at z 0.6579 m), rear bogie (8 kg, z 0.19625 m), its brackets (3 kg, z 0.2025 m)
