@@ -17,18 +17,24 @@
 //! a Poisson draw, so a field's size does not depend on the seed). Positions are uniform over
 //! the region; rocks may overlap (the law counts each rock's own area, and overlapping spheres
 //! are a valid obstacle set). Each rock is a sphere of diameter D whose top stands
-//! `height_fraction · D` above `ground_height_m` (Golombek et al. 2003: rock heights are about
-//! half their diameters, the default 0.5, which puts the sphere's centre on the ground).
+//! `height_fraction · D` above the ground (Golombek et al. 2003: rock heights are about half
+//! their diameters, the default 0.5, which puts the sphere's centre on the ground). The ground
+//! is `ground_height_m` when it is written, and otherwise the terrain's own height h(x, y) under
+//! the rock's centre (a DEM, hills, a formula; 0 without a terrain), so a field drawn over an
+//! elevation map sits on it. On a slope the sphere's centre is then at the local ground, and
+//! the rock is buried deeper on its uphill side, as a rock that has settled into a slope is.
 //!
 //! The random numbers come from our own SplitMix64 (Steele, Lea & Flood 2014, "Fast splittable
 //! pseudorandom number generators", OOPSLA; the constants of Vigna's public-domain reference),
 //! seeded by the field's `seed`: the same seed gives the same field on every machine.
 
-use crate::checks::{non_negative, positive};
+use crate::checks::{geometry_error, non_negative, positive};
 use crate::error::ContactError;
 use crate::section::{ContactSection, ObstacleContactSpec};
+use roverdyn_geometry::shapes::EnvironmentSurface;
 use roverdyn_geometry::spec::ObstacleShapeSpec;
 use serde::Deserialize;
+use std::path::Path;
 
 /// The most rocks one field may hold: each rock is a contact pair per wheel, recorded and
 /// evaluated every step, so more would make a run unusably slow rather than more accurate.
@@ -61,7 +67,8 @@ pub struct RockFieldSpec {
     /// default 0.5 (Golombek et al. 2003).
     #[serde(default)]
     pub height_fraction: Option<f64>,
-    /// Height of the ground the rocks stand on \[m\]; default 0.
+    /// Height of the ground the rocks stand on \[m\]; default: the terrain's height under
+    /// each rock (0 without a terrain).
     #[serde(default)]
     pub ground_height_m: Option<f64>,
 }
@@ -239,40 +246,80 @@ impl RockFieldSpec {
         self.height_fraction.unwrap_or(0.5)
     }
 
-    /// The field's rocks as obstacles named `<label>_rock<j>`.
-    fn obstacles(&self, path: &str, i: usize) -> Result<Vec<ObstacleContactSpec>, ContactError> {
+    /// The field's rocks as obstacles named `<label>_rock<j>`, standing on `terrain` where
+    /// `ground_height_m` is not written.
+    fn obstacles(
+        &self,
+        path: &str,
+        i: usize,
+        terrain: Option<&EnvironmentSurface>,
+    ) -> Result<Vec<ObstacleContactSpec>, ContactError> {
         let field = self.field(path)?;
         let label = self.label(i);
-        let ground = self.ground_height_m.unwrap_or(0.0);
         let f = self.height_fraction();
-        Ok(field
+        let ground_m = |j: usize, [x, y]: [f64; 2]| match (self.ground_height_m, terrain) {
+            (Some(g), _) => Ok(g),
+            (None, Some(t)) => t.terrain_height_m(x, y).map_err(|e| {
+                ContactError::invalid(
+                    format!("{path}.region_m"),
+                    format!(
+                        "rock {j} at (x, y) = ({x}, {y}) m has no terrain under it ({e}): keep \
+                         the region inside the terrain or write ground_height_m"
+                    ),
+                )
+            }),
+            (None, None) => Ok(0.0),
+        };
+        field
             .rocks()
             .into_iter()
             .enumerate()
-            .map(|(j, r)| ObstacleContactSpec {
-                name: Some(format!("{label}_rock{j}")),
-                shape: ObstacleShapeSpec::Sphere {
-                    radius_m: r.diameter_m / 2.0,
-                },
-                // The top at ground + f·D puts the centre at ground + (f − ½)·D.
-                position_m: [r.xy_m[0], r.xy_m[1], ground + (f - 0.5) * r.diameter_m],
-                rpy_deg: [0.0; 3],
-                friction_coefficient: self.friction_coefficient,
+            .map(|(j, r)| {
+                let ground = ground_m(j, r.xy_m)?;
+                Ok(ObstacleContactSpec {
+                    name: Some(format!("{label}_rock{j}")),
+                    shape: ObstacleShapeSpec::Sphere {
+                        radius_m: r.diameter_m / 2.0,
+                    },
+                    // The top at ground + f·D puts the centre at ground + (f − ½)·D.
+                    position_m: [r.xy_m[0], r.xy_m[1], ground + (f - 0.5) * r.diameter_m],
+                    rpy_deg: [0.0; 3],
+                    friction_coefficient: self.friction_coefficient,
+                })
             })
-            .collect())
+            .collect()
     }
 }
 
 impl ContactSection {
     /// The section with every rock field drawn and appended to `obstacles` (after the ones
-    /// written), and `rock_fields` emptied; errors name `rock_fields[i].<key>`.
-    pub fn with_rock_fields_expanded(mut self) -> Result<ContactSection, ContactError> {
+    /// written), and `rock_fields` emptied; errors name `rock_fields[i].<key>`. A field without
+    /// `ground_height_m` stands on the terrain, built here from its spec (DEM paths resolved
+    /// against `base_dir`) only when such a field and a terrain exist.
+    pub fn with_rock_fields_expanded(
+        mut self,
+        base_dir: &Path,
+    ) -> Result<ContactSection, ContactError> {
         let fields = std::mem::take(&mut self.rock_fields);
+        let on_terrain = fields.iter().any(|f| f.ground_height_m.is_none());
+        let terrain = match &self.terrain {
+            Some(t) if on_terrain => {
+                Some(
+                    t.build("terrain", base_dir)
+                        .map_err(|e| match geometry_error(e) {
+                            invalid @ ContactError::Invalid { .. } => invalid,
+                            other => ContactError::invalid("terrain", other.to_string()),
+                        })?,
+                )
+            }
+            _ => None,
+        };
         for (i, f) in fields.iter().enumerate() {
             let path = format!("rock_fields[{i}]");
             roverdyn_io::names::check_name(&f.label(i), roverdyn_io::names::Dots::Forbidden)
                 .map_err(|reason| ContactError::invalid(format!("{path}.name"), reason))?;
-            self.obstacles.extend(f.obstacles(&path, i)?);
+            self.obstacles
+                .extend(f.obstacles(&path, i, terrain.as_ref())?);
         }
         Ok(self)
     }
@@ -405,7 +452,7 @@ mod tests {
         .unwrap();
         let field = section.rock_fields[0].field("rock_fields[0]").unwrap();
         let rocks = field.rocks();
-        let expanded = section.with_rock_fields_expanded().unwrap();
+        let expanded = section.with_rock_fields_expanded(Path::new(".")).unwrap();
         assert!(expanded.rock_fields.is_empty());
         // The written obstacle first, then one per rock, in the order drawn.
         assert_eq!(expanded.obstacles.len(), 1 + rocks.len());

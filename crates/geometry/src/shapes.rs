@@ -1,6 +1,7 @@
 //! Closed sets of surface kinds for run-time configuration: [`EnvironmentSurface`] (terrains
 //! and obstacles) and [`WheelSurface`], each dispatching [`Surface`] to its variant.
 
+use crate::GeometryError;
 use crate::dem::ElevationMap;
 use crate::jet::SurfaceJet;
 use crate::obstacle::Superellipsoid;
@@ -64,6 +65,27 @@ dispatch_surface!(EnvironmentSurface {
     Dem,
     Obstacle
 });
+
+impl EnvironmentSurface {
+    /// The terrain's height h(x, y) \[m\] at a point of its domain: every terrain is a height
+    /// field z = h(x, y), parametrised by (u, v) = (x, y). An obstacle is not a height field,
+    /// and a point outside a DEM's extent has no height: both are errors.
+    pub fn terrain_height_m(&self, x: f64, y: f64) -> Result<f64, GeometryError> {
+        if let EnvironmentSurface::Obstacle(_) = self {
+            return Err(GeometryError::Invalid {
+                path: "terrain".into(),
+                reason: "an obstacle surface is not a height field z = h(x, y)".into(),
+            });
+        }
+        let name = Surface::name(self);
+        let domain = Surface::domain(self);
+        let (u, v) = (
+            domain.u.normalize(x, name, "x")?,
+            domain.v.normalize(y, name, "y")?,
+        );
+        Ok(self.point(u, v)[2])
+    }
+}
 
 /// A wheel surface.
 #[derive(Clone, Debug, PartialEq)]

@@ -94,12 +94,15 @@ fn rock_fields_expanded(
     file: &Path,
     contact: roverdyn_contact::ContactSection,
 ) -> Result<roverdyn_contact::ContactSection> {
-    contact.with_rock_fields_expanded().map_err(|e| match e {
-        roverdyn_contact::ContactError::Invalid { path, reason } => {
-            ScenarioError::new(file, format!("contact.{path}"), reason)
-        }
-        other => ScenarioError::new(file, "contact.rock_fields", other.to_string()),
-    })
+    let base_dir = file.parent().unwrap_or_else(|| Path::new("."));
+    contact
+        .with_rock_fields_expanded(base_dir)
+        .map_err(|e| match e {
+            roverdyn_contact::ContactError::Invalid { path, reason } => {
+                ScenarioError::new(file, format!("contact.{path}"), reason)
+            }
+            other => ScenarioError::new(file, "contact.rock_fields", other.to_string()),
+        })
 }
 
 /// Error context: the file.

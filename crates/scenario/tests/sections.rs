@@ -173,3 +173,37 @@ fn an_elevation_map_is_read_once_per_scenario() {
         assert_eq!(scenario.components().unwrap().len(), 1);
     }
 }
+
+/// A rock field without `ground_height_m` stands on the scenario's own elevation map, read
+/// relative to the scenario file like the terrain itself (the heights by hand are in
+/// `crates/contact/tests/rock_field_ground.rs`; this checks the loader's wiring).
+#[test]
+fn a_rock_field_stands_on_the_scenario_s_elevation_map() {
+    let (path, text) = example("traverse_dem.toml");
+    let field = "\n[[contact.rock_fields]]\nregion_m = [[5.0, -2.0], [15.0, 2.0]]\n\
+                 rock_abundance = 0.1\ndiameter_min_m = 0.1\ndiameter_max_m = 0.3\nseed = 3\n\
+                 friction_coefficient = 0.6\n";
+    let scenario = roverdyn_scenario::parse_spec(&path, &(text + field))
+        .unwrap()
+        .build()
+        .unwrap();
+    let terrain = scenario.contact_environment.terrain.as_ref().unwrap();
+    let rocks: Vec<_> = scenario
+        .spec
+        .contact
+        .obstacles
+        .iter()
+        .filter(|o| o.name.as_deref().is_some_and(|n| n.starts_with("rock_field0_")))
+        .collect();
+    assert!(rocks.len() > 5, "{}", rocks.len());
+    let mut relief = (f64::INFINITY, f64::NEG_INFINITY);
+    for o in rocks {
+        let [x, y, z] = o.position_m;
+        // The default height fraction 0.5 puts the sphere's centre on the ground.
+        let h = terrain.terrain_height_m(x, y).unwrap();
+        assert!((z - h).abs() < 1e-12, "({x}, {y}): centre {z}, ground {h}");
+        relief = (relief.0.min(h), relief.1.max(h));
+    }
+    // The map is not flat there, so a fixed ground height would have failed the check.
+    assert!(relief.1 - relief.0 > 0.05, "{relief:?}");
+}
