@@ -193,7 +193,11 @@ fn a_rock_field_stands_on_the_scenario_s_elevation_map() {
         .contact
         .obstacles
         .iter()
-        .filter(|o| o.name.as_deref().is_some_and(|n| n.starts_with("rock_field0_")))
+        .filter(|o| {
+            o.name
+                .as_deref()
+                .is_some_and(|n| n.starts_with("rock_field0_"))
+        })
         .collect();
     assert!(rocks.len() > 5, "{}", rocks.len());
     let mut relief = (f64::INFINITY, f64::NEG_INFINITY);
