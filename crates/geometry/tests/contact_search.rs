@@ -259,6 +259,27 @@ fn the_closest_pair_on_a_hill_beside_the_wheel_beats_the_ground_under_it() {
     }
 }
 
+/// Two hills on either side of the wheel, one a little taller (each side in turn): starts on each flank
+/// descend to their own hill's pair, and the search must keep the closer of the two.
+#[test]
+fn of_two_hills_beside_the_wheel_the_closer_one_wins() {
+    use roverdyn_geometry::terrain::{GaussianHill, GaussianHills};
+    let hill = |x: f64, height_m: f64| GaussianHill {
+        centre_m: [x, 0.0],
+        height_m,
+        sigma_m: 0.15,
+    };
+    for (left, right) in [(0.5, 0.45), (0.45, 0.5)] {
+        let hills = GaussianHills {
+            base_m: 0.0,
+            hills: vec![hill(-0.6, left), hill(0.6, right)],
+        };
+        let (global, nearest_x) = scanned_closest(&hills, Vector3::new(0.0, 0.0, 0.75), 0.3);
+        assert!((nearest_x > 0.0) == (right > left), "{nearest_x}");
+        assert_pair_found(&hills, 0.3, Vector3::new(0.0, 0.0, 0.75), global);
+    }
+}
+
 fn closest_pair_on_a_hill_at(centre_m: [f64; 2]) {
     use roverdyn_geometry::terrain::{GaussianHill, GaussianHills};
     let hills = GaussianHills {
@@ -269,14 +290,24 @@ fn closest_pair_on_a_hill_at(centre_m: [f64; 2]) {
             sigma_m: 0.15,
         }],
     };
-    let r = 0.3;
-    let c = Vector3::new(0.0, 0.0, 0.75);
-    let dist = |x: f64, y: f64| (c - Vector3::new(x, y, hills.height(x, y))).norm();
-    let below = dist(0.0, 0.0) - r;
-    let (mut x, mut y) = (0.0, 0.0);
-    for i in 0..=800 {
-        for j in 0..=800 {
-            let (xi, yj) = (i as f64 / 1000.0, j as f64 / 1000.0);
+    let (r, c) = (0.3, Vector3::new(0.0, 0.0, 0.75));
+    let below = c.z - hills.height(0.0, 0.0) - r;
+    let (global, _) = scanned_closest(&hills, c, r);
+    assert!(
+        global < below - 0.05,
+        "{global} vs {below}: the hill must be closer"
+    );
+    assert_pair_found(&hills, r, c, global);
+}
+
+/// `min |c − q| − r` over the terrain points q (exact for a sphere of radius r at c) and its
+/// x: a scan on a 1 mm grid over ±0.8 m, refined by a compass search to 1e-11 m.
+fn scanned_closest<H: HeightField>(terrain: &H, c: Vector3<f64>, r: f64) -> (f64, f64) {
+    let dist = |x: f64, y: f64| (c - Vector3::new(x, y, terrain.height(x, y))).norm();
+    let (mut x, mut y) = (c.x, c.y);
+    for i in 0..=1600 {
+        for j in 0..=1600 {
+            let (xi, yj) = (c.x - 0.8 + i as f64 / 1000.0, c.y - 0.8 + j as f64 / 1000.0);
             if dist(xi, yj) < dist(x, y) {
                 (x, y) = (xi, yj);
             }
@@ -292,13 +323,13 @@ fn closest_pair_on_a_hill_at(centre_m: [f64; 2]) {
             None => step *= 0.5,
         }
     }
-    let global = dist(x, y) - r;
-    assert!(
-        global < below - 0.05,
-        "{global} vs {below}: the hill must be closer"
-    );
+    (dist(x, y) - r, x)
+}
+
+/// The initial contact of a sphere of radius r at c finds the distance `global`.
+fn assert_pair_found<H: HeightField>(terrain: &H, r: f64, c: Vector3<f64>, global: f64) {
     let sol = initial_contact(
-        &hills,
+        terrain,
         &Sphere { radius_m: r },
         &wheel_pose(c),
         &InitialContactOptions::default(),
@@ -308,6 +339,6 @@ fn closest_pair_on_a_hill_at(centre_m: [f64; 2]) {
     // by ~1e-22 m, so the reference is exact to round-off.
     assert!(
         (sol.coords.distance_m - global).abs() < TOL_M,
-        "{sol:?} vs {global}"
+        "c = {c:?}: {sol:?} vs {global}"
     );
 }
