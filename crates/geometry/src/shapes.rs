@@ -117,3 +117,45 @@ pub fn single_contact_margin<S1: Surface + ?Sized, S2: Surface + ?Sized>(
 ) -> Option<f64> {
     Some(environment.curvature_bounds()?.min + wheel.curvature_bounds()?.min)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::{ElevationMap, HeightGrid};
+
+    #[test]
+    fn a_terrain_s_height_is_its_height_field_and_an_obstacle_has_none() {
+        let slope = 0.3f64;
+        let ramp = EnvironmentSurface::InclinedPlane(InclinedPlane {
+            slope_rad: slope,
+            downhill_azimuth_rad: 0.0,
+            height_m: 0.2,
+        });
+        // Descending towards +x: h = h₀ − x tan α.
+        let h = ramp.terrain_height_m(1.5, -4.0).unwrap();
+        assert!((h - (0.2 - 1.5 * slope.tan())).abs() < 1e-15, "{h}");
+        let rock = EnvironmentSurface::Obstacle(Superellipsoid::sphere(0.1).unwrap());
+        assert!(rock.terrain_height_m(0.0, 0.0).is_err());
+    }
+
+    #[test]
+    fn an_elevation_map_has_a_height_inside_its_extent_only() {
+        // 4 × 4 nodes of h = 0.5 at spacing 1 m from (0, 0): a constant is reproduced exactly.
+        let grid = HeightGrid {
+            nx: 4,
+            ny: 4,
+            x0_m: 0.0,
+            y0_m: 0.0,
+            dx_m: 1.0,
+            dy_m: 1.0,
+            heights_m: vec![0.5; 16],
+        };
+        let dem = EnvironmentSurface::Dem(ElevationMap::new(&grid, "test").unwrap());
+        assert!((dem.terrain_height_m(1.3, 2.2).unwrap() - 0.5).abs() < 1e-15);
+        let outside = dem.terrain_height_m(3.5, 1.0).unwrap_err();
+        assert!(
+            matches!(outside, GeometryError::OutsideDomain { param: "x", .. }),
+            "{outside:?}"
+        );
+    }
+}

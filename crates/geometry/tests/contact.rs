@@ -416,3 +416,34 @@ fn multi_start_finds_the_global_closest_pair_over_hills() {
         );
     }
 }
+
+/// The contact coordinates of a pair determine the pair's relative pose (seed §3.3:
+/// X_12 = X_1C1 · X_C1C2 · X_2C2⁻¹), so the coordinates found for a pose must give that pose
+/// back, rotation and translation, on curved surfaces and with the wheel turned about every
+/// axis (ψ ≠ 0).
+#[test]
+fn contact_coordinates_give_back_the_pose_they_came_from() {
+    use roverdyn_geometry::contact::pose_from_coords;
+    let hills = GaussianHills {
+        base_m: 0.05,
+        hills: vec![GaussianHill {
+            centre_m: [0.3, -0.2],
+            height_m: 0.2,
+            sigma_m: 0.5,
+        }],
+    };
+    let wheel = RoundedWheel::new(0.25, 0.1, 0.03, 0.3).unwrap();
+    for (k, t) in [0.0, 1.7, 3.1, 5.6].into_iter().enumerate() {
+        let (x_12, _) = pose_and_twist(t, &hills, 0.25, k as f64);
+        let sol = initial_contact(&hills, &wheel, &x_12, &opts()).unwrap();
+        let back = pose_from_coords(&hills, &wheel, &sol.coords).unwrap();
+        // The matrices' difference, not the angle of R_backᵀR: acos near 1 turns round-off of
+        // 1e-16 into 1e-8 rad.
+        let dr = (back.rotation.matrix() - x_12.rotation.matrix()).norm();
+        let dp = (back.translation - x_12.translation).norm();
+        assert!(
+            dr < 1e-9 && dp < TOL_M,
+            "t = {t}: {dr} rad, {dp} m, {sol:?}"
+        );
+    }
+}

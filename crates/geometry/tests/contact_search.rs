@@ -342,3 +342,74 @@ fn assert_pair_found<H: HeightField>(terrain: &H, r: f64, c: Vector3<f64>, globa
         "c = {c:?}: {sol:?} vs {global}"
     );
 }
+
+/// The foot of the perpendicular on an inclined plane, in closed form: it lies on the plane,
+/// the centre lies along the normal from it, and its parameters are its own (x, y).
+#[test]
+fn the_foot_on_an_inclined_plane_is_on_the_plane_below_the_point() {
+    use roverdyn_geometry::contact::point_foot;
+    use roverdyn_geometry::shapes::EnvironmentSurface;
+    // Raised, so that the plane's height at the origin enters the foot.
+    let plane = InclinedPlane {
+        height_m: 0.15,
+        ..skew_plane()
+    };
+    let env = EnvironmentSurface::InclinedPlane(plane);
+    let c = Vector3::new(0.4, -0.3, 1.2);
+    let foot = point_foot(&env, c, None, &ProjectionOptions::default()).unwrap();
+    let p = foot.point;
+    assert!((p.z - plane.height(p.x, p.y)).abs() < 1e-12, "{foot:?}");
+    assert!(
+        (foot.normal - plane_normal(&plane)).norm() < 1e-12,
+        "{foot:?}"
+    );
+    assert!((c - p).cross(&foot.normal).norm() < 1e-12, "{foot:?}");
+    assert!((c - p).dot(&foot.normal) > 0.0);
+    assert_eq!(foot.uv, [p.x, p.y]);
+}
+
+/// On a sphere the cold start is exact: the angles of the point's direction from the centre
+/// are the foot's own, whatever the point's distance; and a point at the centre still gets a
+/// finite start.
+#[test]
+fn the_cold_start_on_a_spherical_obstacle_is_the_foot_itself() {
+    use roverdyn_geometry::contact::cold_start;
+    use roverdyn_geometry::obstacle::Superellipsoid;
+    use roverdyn_geometry::shapes::EnvironmentSurface;
+    let radius = 0.4;
+    let rock = Superellipsoid::sphere(radius).unwrap();
+    let env = EnvironmentSurface::Obstacle(rock);
+    for c in [
+        Vector3::new(1.3, -0.6, 0.9),
+        Vector3::new(-0.05, 0.02, 0.03),
+        Vector3::new(0.0, 2.5, -0.1),
+    ] {
+        let [u, v] = cold_start(&env, c);
+        let p = rock.point(u, v);
+        let radial = c * (radius / c.norm());
+        assert!(
+            (Vector3::from(p) - radial).norm() < 1e-12,
+            "c = {c:?}: {p:?}"
+        );
+    }
+    let centre = cold_start(&env, Vector3::zeros());
+    assert!(centre.iter().all(|x| x.is_finite()), "{centre:?}");
+}
+
+/// A wheel's lowest point is reported as (θ, φ) = (0, −π/2): φ is wrapped into [−π, π), the
+/// interval the seed's B.8 parametrisation is written on.
+#[test]
+fn a_sphere_wheel_reports_its_lowest_point_in_the_principal_interval() {
+    let sol = initial_contact(
+        &Plane { height_m: 0.0 },
+        &Sphere { radius_m: 0.3 },
+        &wheel_pose(Vector3::new(0.2, 0.1, 0.5)),
+        &InitialContactOptions::default(),
+    )
+    .unwrap();
+    let [theta, phi] = sol.coords.uv2;
+    assert!(
+        theta.abs() < TOL_M && (phi + FRAC_PI_2).abs() < TOL_M,
+        "{theta}, {phi}"
+    );
+}

@@ -105,3 +105,70 @@ pub(crate) fn solution(pg: &PairGeometry, iterations: usize) -> ContactSolution 
         iterations,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::surface::{CurvatureBounds, Domain, Orientation, Scalar};
+    use crate::wheel::RoundedWheel;
+    use nalgebra::{Rotation3, Vector3};
+
+    /// A surface placed by a pose: g'(u, v) = X · g(u, v), differentiated by the same
+    /// automatic differentiation as any surface, so its geometry is computed from scratch.
+    struct Placed<'a, S> {
+        surface: &'a S,
+        pose: Pose,
+    }
+
+    impl<S: Surface> Surface for Placed<'_, S> {
+        fn name(&self) -> &'static str {
+            "placed"
+        }
+        fn point<D: Scalar>(&self, u: D, v: D) -> [D; 3] {
+            let p = self.surface.point(u, v);
+            let (r, t) = (self.pose.rotation.matrix(), self.pose.translation);
+            std::array::from_fn(|i| p[0] * r[(i, 0)] + p[1] * r[(i, 1)] + p[2] * r[(i, 2)] + t[i])
+        }
+        fn domain(&self) -> Domain {
+            self.surface.domain()
+        }
+        fn orientation(&self) -> Orientation {
+            self.surface.orientation()
+        }
+        fn curvature_bounds(&self) -> Option<CurvatureBounds> {
+            self.surface.curvature_bounds()
+        }
+    }
+
+    /// Re-expressing a surface's local geometry in another frame is the geometry of the surface
+    /// placed in that frame: every vector rotated (frame derivatives too), every intrinsic
+    /// quantity (metric, curvature, torsion) unchanged.
+    #[test]
+    fn a_transformed_geometry_is_the_geometry_of_the_placed_surface() {
+        let wheel = RoundedWheel::new(0.2, 0.15, 0.02, 0.3).unwrap();
+        let pose = Pose::new(
+            Rotation3::from_euler_angles(0.4, -1.1, 2.3),
+            Vector3::new(0.3, -1.2, 0.7),
+        );
+        let placed = Placed {
+            surface: &wheel,
+            pose,
+        };
+        for (u, v) in [(0.3, -1.2), (-0.05, 2.0), (0.1, 0.4)] {
+            let moved = transformed(&LocalGeometry::outward(&wheel, u, v).unwrap(), &pose);
+            let direct = LocalGeometry::outward(&placed, u, v).unwrap();
+            let close = |a: &Vector3<f64>, b: &Vector3<f64>| (a - b).norm() < 1e-12;
+            assert!(close(&moved.p, &direct.p));
+            assert!((moved.frame - direct.frame).norm() < 1e-12);
+            for k in 0..2 {
+                assert!(close(&moved.tangent[k], &direct.tangent[k]), "g_{k}");
+                assert!(close(&moved.dx[k], &direct.dx[k]), "∂x/∂σ{k}");
+                assert!(close(&moved.dy[k], &direct.dy[k]), "∂y/∂σ{k}");
+                assert!(close(&moved.dz[k], &direct.dz[k]), "∂z/∂σ{k}");
+            }
+            assert!((moved.metric - direct.metric).norm() < 1e-12);
+            assert!((moved.curvature - direct.curvature).norm() < 1e-9);
+            assert!((moved.torsion - direct.torsion).norm() < 1e-9);
+        }
+    }
+}
