@@ -138,6 +138,15 @@ mod tests {
         assert!(rock.terrain_height_m(0.0, 0.0).is_err());
     }
 
+    /// A query past a surface's domain names the surface, so a user can tell which of a
+    /// scene's obstacles or wheels it was.
+    #[test]
+    fn a_query_outside_an_obstacle_s_domain_names_the_obstacle() {
+        let rock = EnvironmentSurface::Obstacle(Superellipsoid::sphere(0.1).unwrap());
+        let err = crate::LocalGeometry::outward(&rock, 2.0, 0.0).unwrap_err();
+        assert!(err.to_string().starts_with("superellipsoid:"), "{err}");
+    }
+
     #[test]
     fn an_elevation_map_has_a_height_inside_its_extent_only() {
         // 4 × 4 nodes of h = 0.5 at spacing 1 m from (0, 0): a constant is reproduced exactly.
