@@ -12,11 +12,9 @@
 
 use crate::layout::RoverLayout;
 use roverdyn_multibody::BodyId;
-use roverdyn_sim::{OutputError, Recorder, RunInfo, SampleRow, Summary};
+use roverdyn_sim::{OutputError, Recorder, RunInfo, SampleRow, StopRequest, Summary};
 use serde::Serialize;
 use std::collections::VecDeque;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The verdict of one run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -99,7 +97,7 @@ pub struct Verdict {
     pub reason: String,
 }
 
-/// Watches a climb run; sets `stop` once it has a verdict.
+/// Watches a climb run; asks it to stop ([`StopRequest::Decided`]) once it has a verdict.
 pub struct ClimbMonitor {
     limits: Limits,
     wheels: Vec<(BodyId, [f64; 3], f64)>,
@@ -109,13 +107,12 @@ pub struct ClimbMonitor {
     belly_columns: Vec<usize>,
     /// (t, mean wheel x) over the last stuck window.
     history: VecDeque<(f64, f64)>,
-    stop: Arc<AtomicBool>,
     verdict: Option<Verdict>,
 }
 
 impl ClimbMonitor {
     /// A monitor for a run of the rover of `layout` against `limits`.
-    pub fn new(layout: &RoverLayout, limits: Limits, stop: Arc<AtomicBool>) -> Self {
+    pub fn new(layout: &RoverLayout, limits: Limits) -> Self {
         Self {
             limits,
             wheels: layout
@@ -128,7 +125,6 @@ impl ClimbMonitor {
             body_contacts: layout.body_contacts.clone(),
             belly_columns: Vec::new(),
             history: VecDeque::new(),
-            stop,
             verdict: None,
         }
     }
@@ -144,7 +140,6 @@ impl ClimbMonitor {
             time_s,
             reason,
         });
-        self.stop.store(true, Ordering::Relaxed);
     }
 
     /// The normal load on the body contacts [N].
@@ -269,5 +264,9 @@ impl Recorder for ClimbMonitor {
 
     fn finish(&mut self, _: &Summary) -> Result<(), OutputError> {
         Ok(())
+    }
+
+    fn stop_request(&self) -> Option<StopRequest> {
+        self.verdict.is_some().then_some(StopRequest::Decided)
     }
 }

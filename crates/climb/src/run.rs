@@ -7,8 +7,6 @@ use crate::variant::{ObstacleKind, Placement, Track, approach_m, climb_spec, pla
 use roverdyn_scenario::ScenarioSpec;
 use roverdyn_sim::{Recorder, RunStatus, Simulation};
 use serde::Serialize;
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
 
 /// What every run of a search shares.
 #[derive(Clone, Debug)]
@@ -143,9 +141,7 @@ impl ClimbSetup {
             &settings,
         )
         .map_err(|e| e.to_string())?;
-        let stop = Arc::new(AtomicBool::new(false));
-        sim.stop_on(stop.clone());
-        let mut monitor = ClimbMonitor::new(&self.layout, limits, stop);
+        let mut monitor = ClimbMonitor::new(&self.layout, limits);
         let recorders: &mut [&mut dyn Recorder] = &mut [&mut monitor];
         let summary = sim.run(recorders, &mut |_| {}).map_err(|e| e.to_string())?;
         if let RunStatus::Diverged { t_s, reason } = &summary.status {

@@ -37,7 +37,8 @@ pub trait Recorder {
     /// Called once when the run has ended, completed or diverged.
     fn finish(&mut self, summary: &Summary) -> Result<(), OutputError>;
     /// Asked after every step: a recorder that has seen enough ends the run at the end of
-    /// that step, as [`RunStatus::Stuck`](crate::RunStatus::Stuck) for [`StopRequest::Stuck`].
+    /// that step, as [`RunStatus::Stuck`](crate::RunStatus::Stuck) for [`StopRequest::Stuck`]
+    /// and as [`RunStatus::Decided`](crate::RunStatus::Decided) for [`StopRequest::Decided`].
     fn stop_request(&self) -> Option<StopRequest> {
         None
     }
@@ -48,6 +49,9 @@ pub trait Recorder {
 pub enum StopRequest {
     /// The rover met a stuck criterion ([`crate::stuck`]).
     Stuck,
+    /// The recorder has the answer it watches the run for (a climb's verdict): the rest of
+    /// the run would not change it.
+    Decided,
 }
 
 /// Keeps the samples in memory, as a [`TimeSeries`].

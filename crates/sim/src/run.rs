@@ -446,9 +446,13 @@ impl<'m> Simulation<'m> {
                 self.progress.status = Some(RunStatus::Interrupted { t_s: self.state.t });
             }
             if self.progress.status.is_none()
-                && let Some(StopRequest::Stuck) = recorders.iter().find_map(|r| r.stop_request())
+                && let Some(request) = recorders.iter().find_map(|r| r.stop_request())
             {
-                self.progress.status = Some(RunStatus::Stuck { t_s: self.state.t });
+                let t_s = self.state.t;
+                self.progress.status = Some(match request {
+                    StopRequest::Stuck => RunStatus::Stuck { t_s },
+                    StopRequest::Decided => RunStatus::Decided { t_s },
+                });
             }
         }
         Ok(())

@@ -30,6 +30,13 @@ pub enum RunStatus {
         /// Time of the last state [s].
         t_s: f64,
     },
+    /// A recorder had the answer it watched the run for ([`crate::StopRequest::Decided`]: a
+    /// climb's verdict) and the run ended at the end of that step; the samples up to `t_s` are
+    /// kept.
+    Decided {
+        /// Time of the last state [s].
+        t_s: f64,
+    },
 }
 
 /// The figures a run reports in `summary.json`.

@@ -1,6 +1,6 @@
 //! A stop request ends a run at the end of the step in progress, as `Interrupted`, with the
 //! samples so far finished like those of any other run; a recorder's stop request
-//! ([`Recorder::stop_request`]) ends it the same way, as `Stuck`.
+//! ([`Recorder::stop_request`]) ends it the same way, as `Stuck` or `Decided`.
 
 use nalgebra::Vector3;
 use roverdyn_integrators::{IntegratorKind, IntegratorSettings};
@@ -57,13 +57,14 @@ fn a_raised_stop_flag_ends_the_run_after_the_current_step_as_interrupted() {
     assert!(series.rows.iter().flatten().all(|x| x.is_finite()));
 }
 
-/// Asks to end the run as stuck once it has recorded a sample at or after `from_s`.
-struct StuckAfter {
+/// Makes `request` once it has recorded a sample at or after `from_s`.
+struct StopAfter {
     from_s: f64,
+    request: StopRequest,
     seen: bool,
 }
 
-impl Recorder for StuckAfter {
+impl Recorder for StopAfter {
     fn begin(&mut self, _: &RunInfo<'_>) -> Result<(), OutputError> {
         Ok(())
     }
@@ -78,22 +79,27 @@ impl Recorder for StuckAfter {
     }
 
     fn stop_request(&self) -> Option<StopRequest> {
-        self.seen.then_some(StopRequest::Stuck)
+        self.seen.then_some(self.request)
     }
+}
+
+/// Runs the tumbling box with a [`StopAfter`]; the summary and the number of samples kept.
+fn stopped_after(from_s: f64, request: StopRequest) -> (Summary, usize) {
+    let (model, initial, settings) = tumbling_box();
+    let mut sim = Simulation::new(&model, Vec::new(), &initial, &settings).unwrap();
+    let mut stop = StopAfter {
+        from_s,
+        request,
+        seen: false,
+    };
+    let mut series = SeriesRecorder::default();
+    let summary = sim.run(&mut [&mut series, &mut stop], &mut |_| {}).unwrap();
+    (summary, series.into_series().rows.len())
 }
 
 #[test]
 fn a_recorders_stop_request_ends_the_run_after_the_step_it_recorded_as_stuck() {
-    let (model, initial, settings) = tumbling_box();
-    let mut sim = Simulation::new(&model, Vec::new(), &initial, &settings).unwrap();
-    let mut stuck = StuckAfter {
-        from_s: 0.0395,
-        seen: false,
-    };
-    let mut series = SeriesRecorder::default();
-    let summary = sim
-        .run(&mut [&mut series, &mut stuck], &mut |_| {})
-        .unwrap();
+    let (summary, samples) = stopped_after(0.0395, StopRequest::Stuck);
     // The 40th step's sample (t = 0.040 s) is the first at or after 0.0395 s: the run ends
     // there, not 10⁶ steps later, and every recorder has that sample.
     assert_eq!(summary.steps, 40);
@@ -101,5 +107,17 @@ fn a_recorders_stop_request_ends_the_run_after_the_step_it_recorded_as_stuck() {
         RunStatus::Stuck { t_s } => assert!((t_s - 0.040).abs() < 1e-12, "{t_s}"),
         other => panic!("expected a stuck run, got {other:?}"),
     }
-    assert_eq!(series.into_series().rows.len(), 41);
+    assert_eq!(samples, 41);
+}
+
+#[test]
+fn a_recorder_that_has_decided_ends_the_run_after_the_step_it_recorded() {
+    let (summary, samples) = stopped_after(0.0195, StopRequest::Decided);
+    // The 20th step's sample (t = 0.020 s) is the first at or after 0.0195 s.
+    assert_eq!(summary.steps, 20);
+    match summary.status {
+        RunStatus::Decided { t_s } => assert!((t_s - 0.020).abs() < 1e-12, "{t_s}"),
+        other => panic!("expected a decided run, got {other:?}"),
+    }
+    assert_eq!(samples, 21);
 }

@@ -5,8 +5,12 @@
 //!    is an upper guess; the slope at which the first wheel lifted off is a lower guess (no
 //!    rover tips before a wheel has lost its load). Each wheel's lift-off slope on the ramp
 //!    gives the lift-off order.
-//! 2. **Bracket.** A settled run (level, a smooth rise to θ, a hold) must tip at the upper end
-//!    and stand at the lower; an end that does not is moved outwards by [`WIDEN_DEG`].
+//! 2. **Bracket.** Where the quasi-static prediction (`crate::analytic`, computed for the
+//!    table anyway) lies inside the ramp's bracket, settled runs (level, a smooth rise to θ, a
+//!    hold) at [`PREDICTION_HALF_WIDTH_DEG`] above and below it narrow the bracket, each only
+//!    as far as its own verdict says. Then a settled run must tip at the upper end and stand
+//!    at the lower, unless one already did; an end that does not is moved outwards by
+//!    [`WIDEN_DEG`]. So every end is a settled run's verdict, never the prediction's.
 //! 3. **Bisection** of settled runs until the bracket is at most [`RESOLUTION_DEG`] wide:
 //!    θ_tip is its middle, within ±0.05°.
 
@@ -20,6 +24,13 @@ pub const RESOLUTION_DEG: f64 = 0.1;
 
 /// How far a bracket end that failed its check moves outwards [deg].
 pub const WIDEN_DEG: f64 = 3.0;
+
+/// Half the width of the first bracket tried around the quasi-static prediction [deg]: it
+/// holds θ_tip in the 17 of Type-E's 24 headings where the prediction is within 1.5° (the
+/// README's comparison), and its 3° halves to the resolution in 5 runs against the 7 or 8 of
+/// the ramp's 10°–20° bracket. Where the prediction is further off, the one or two runs spent
+/// on it still narrow the ramp's bracket.
+pub const PREDICTION_HALF_WIDTH_DEG: f64 = 1.5;
 
 /// Wheels whose lift-off slopes on the ramp lie within this of the first count as lifting
 /// together [deg] (conventions).
@@ -183,7 +194,8 @@ pub fn find_tipover(
         .flatten()
         .copied()
         .fold(guess, f64::min);
-    match bisect(&mut search, (first_lift - 1.0).max(0.0), guess) {
+    let ramp_bracket = [(first_lift - 1.0).max(0.0), guess];
+    match bisect(&mut search, ramp_bracket, result.analytic_tipover_deg) {
         Ok(Some([lo, hi])) => {
             result.status = Status::Found;
             result.tipover_deg = Some(0.5 * (lo + hi));
@@ -199,35 +211,31 @@ pub fn find_tipover(
     result
 }
 
-/// Checks and widens the bracket `[lo, hi]`, then halves it down to [`RESOLUTION_DEG`].
-/// `Ok(None)`: the rover tips even on level ground.
+/// Narrows the ramp's bracket `[lo, hi]` to [`PREDICTION_HALF_WIDTH_DEG`] either side of the
+/// quasi-static `prediction` where settled runs confirm it, checks and widens what is left
+/// unconfirmed, then halves it down to [`RESOLUTION_DEG`]. `Ok(None)`: the rover tips even on
+/// level ground.
 fn bisect(
     search: &mut Search<'_>,
-    mut lo: f64,
-    mut hi: f64,
+    [lo, hi]: [f64; 2],
+    prediction: Option<f64>,
 ) -> Result<Option<[f64; 2]>, (Status, String)> {
     let fail = |m: String| (Status::Failed, m);
-    loop {
-        match search.settled(hi) {
-            Outcome::Tips => break,
-            Outcome::Stands if hi >= 90.0 => return Err((Status::NoTip, String::new())),
-            Outcome::Stands => {
-                lo = lo.max(hi);
-                hi = (hi + WIDEN_DEG).min(90.0);
-            }
-            Outcome::Failed(m) => return Err(fail(m)),
-        }
+    let mut bracket = Bracket {
+        lo,
+        hi,
+        lo_stands: false,
+        hi_tips: false,
+    };
+    if let Some(p) = prediction.filter(|p| *p > lo && *p < hi) {
+        bracket.try_prediction(search, p).map_err(fail)?;
     }
-    loop {
-        match search.settled(lo) {
-            Outcome::Stands => break,
-            Outcome::Tips if lo <= 0.0 => return Ok(None),
-            Outcome::Tips => {
-                hi = hi.min(lo);
-                lo = (lo - WIDEN_DEG).max(0.0);
-            }
-            Outcome::Failed(m) => return Err(fail(m)),
-        }
+    let Bracket { mut lo, mut hi, .. } = bracket;
+    if !bracket.hi_tips {
+        raise_until_it_tips(search, &mut lo, &mut hi)?;
+    }
+    if !bracket.lo_stands && !lower_until_it_stands(search, &mut lo, &mut hi)? {
+        return Ok(None);
     }
     while hi - lo > RESOLUTION_DEG {
         let mid = 0.5 * (lo + hi);
@@ -238,6 +246,75 @@ fn bisect(
         }
     }
     Ok(Some([lo, hi]))
+}
+
+/// Checks that the rover tips at `hi`, moving both ends up by [`WIDEN_DEG`] while it stands.
+fn raise_until_it_tips(
+    search: &mut Search<'_>,
+    lo: &mut f64,
+    hi: &mut f64,
+) -> Result<(), (Status, String)> {
+    loop {
+        match search.settled(*hi) {
+            Outcome::Tips => return Ok(()),
+            Outcome::Stands if *hi >= 90.0 => return Err((Status::NoTip, String::new())),
+            Outcome::Stands => {
+                *lo = lo.max(*hi);
+                *hi = (*hi + WIDEN_DEG).min(90.0);
+            }
+            Outcome::Failed(m) => return Err((Status::Failed, m)),
+        }
+    }
+}
+
+/// Checks that the rover stands at `lo`, moving both ends down by [`WIDEN_DEG`] while it
+/// tips; `Ok(false)` if it tips even on level ground.
+fn lower_until_it_stands(
+    search: &mut Search<'_>,
+    lo: &mut f64,
+    hi: &mut f64,
+) -> Result<bool, (Status, String)> {
+    loop {
+        match search.settled(*lo) {
+            Outcome::Stands => return Ok(true),
+            Outcome::Tips if *lo <= 0.0 => return Ok(false),
+            Outcome::Tips => {
+                *hi = hi.min(*lo);
+                *lo = (*lo - WIDEN_DEG).max(0.0);
+            }
+            Outcome::Failed(m) => return Err((Status::Failed, m)),
+        }
+    }
+}
+
+/// A bracket and which of its ends a settled run has confirmed.
+struct Bracket {
+    lo: f64,
+    hi: f64,
+    lo_stands: bool,
+    hi_tips: bool,
+}
+
+impl Bracket {
+    /// Settled runs just above and just below the prediction `p`: each that goes the way the
+    /// prediction says becomes a confirmed end, one that does not still moves the other end.
+    fn try_prediction(&mut self, search: &mut Search<'_>, p: f64) -> Result<(), String> {
+        let above = (p + PREDICTION_HALF_WIDTH_DEG).min(self.hi);
+        match search.settled(above) {
+            Outcome::Tips => (self.hi, self.hi_tips) = (above, true),
+            Outcome::Stands => (self.lo, self.lo_stands) = (above, true),
+            Outcome::Failed(m) => return Err(m),
+        }
+        let below = (p - PREDICTION_HALF_WIDTH_DEG).max(self.lo);
+        if self.hi_tips && below > self.lo {
+            match search.settled(below) {
+                Outcome::Stands => (self.lo, self.lo_stands) = (below, true),
+                Outcome::Tips => self.hi = below,
+                Outcome::Failed(m) => return Err(m),
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The wheels that lifted off first on the ramp: those within [`TOGETHER_DEG`] of the first.

@@ -31,18 +31,21 @@ pub struct Procedure {
 }
 
 impl Procedure {
-    /// The defaults (`roverdyn stability`'s). Semi-implicit Euler at 0.5 ms: on Type-E at
-    /// ψ = 120° and 135° (where bogies strike their stops as the rover tips, the most
-    /// step-sensitive headings found) it gives 45.23° and 47.37°, against 45.26° and 47.37° at
-    /// 0.25 ms and with RK4 at 1 ms and 0.5 ms, and the same as RK4 at ψ = 0, 45°, 90°; at 1 ms
-    /// it is 1.2° off at 120°, and at 2 ms both methods diverge on the wheels' critically
-    /// damped springs (d/m ≈ 900 /s on a bogie's share). It costs 0.7 of RK4 at 1 ms.
-    /// Samples every 5 ms resolve a lift-off on the 10°/s ramp to 0.05°.
+    /// The defaults (`roverdyn stability`'s). `implicit-euler` at 1.5 ms: the stiff part of
+    /// the runs is the wheels' critically damped contact springs (d/m ≈ 900 /s on a bogie's
+    /// share), whose damping it takes implicitly, so it converges at steps where semi-implicit
+    /// Euler does not (at 1 ms that was 1.2° off at ψ = 120°, at 2 ms it diverges). On Type-E
+    /// in all 24 headings it gives θ_tip within 0.06° of semi-implicit Euler at 0.5 ms, and at
+    /// 0.75 ms within 0.09° (where the two brackets differ they touch: one run stood at the
+    /// slope the other tipped on; `examples/stability_sweep.sh`); at 2 ms it is 0.5° off at
+    /// ψ = 135°. At 1.25 ms it took 0.57 of the CPU time of semi-implicit Euler at 0.5 ms (two
+    /// headings, paired runs). Samples every 4.5 ms (three steps) resolve a lift-off on the
+    /// 10°/s ramp to 0.05°.
     pub fn standard() -> Self {
         Self {
-            dt_s: 5e-4,
-            integrator: IntegratorKind::SemiImplicitEuler,
-            sample_interval_s: 5e-3,
+            dt_s: 1.5e-3,
+            integrator: IntegratorKind::ImplicitEuler,
+            sample_interval_s: 4.5e-3,
             settle_s: 0.2,
             ramp_rate_rad_per_s: roverdyn_units::rad_from_deg(10.0),
             rise_s: 1.0,
@@ -265,5 +268,8 @@ fn watch_run(sim: &mut Simulation<'_>, watch: &mut TipWatch<'_>, profile: &Profi
         }
         RunStatus::Interrupted { t_s } => Verdict::Failed(format!("interrupted at t = {t_s} s")),
         RunStatus::Stuck { t_s } => Verdict::Failed(format!("ended as stuck at t = {t_s} s")),
+        RunStatus::Decided { t_s } => {
+            Verdict::Failed(format!("ended by a recorder at t = {t_s} s"))
+        }
     }
 }

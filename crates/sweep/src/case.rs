@@ -25,6 +25,9 @@ pub enum CaseStatus {
     Interrupted,
     /// A recorder ended the run when it found the rover stuck; its samples were written.
     Stuck,
+    /// A recorder ended the run when it had the answer it watched for; its samples were
+    /// written.
+    Decided,
     /// The sweep was asked to stop before the case began.
     Skipped,
     /// The case could not run or its output could not be written (see the message).
@@ -39,6 +42,7 @@ impl CaseStatus {
             Self::Diverged => "diverged",
             Self::Interrupted => "interrupted",
             Self::Stuck => "stuck",
+            Self::Decided => "decided",
             Self::Skipped => "skipped",
             Self::Error => "error",
         }
@@ -140,6 +144,7 @@ pub(crate) fn run_case(
                 RunStatus::Diverged { .. } => CaseStatus::Diverged,
                 RunStatus::Interrupted { .. } => CaseStatus::Interrupted,
                 RunStatus::Stuck { .. } => CaseStatus::Stuck,
+                RunStatus::Decided { .. } => CaseStatus::Decided,
             };
             let mut notes = run.warnings;
             if let RunStatus::Diverged { t_s, reason } = &run.summary.status {

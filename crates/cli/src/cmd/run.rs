@@ -163,7 +163,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     match &s.status {
         // `traverse` turns a stuck run into its own exit code.
-        RunStatus::Completed | RunStatus::Stuck { .. } => Ok(ExitCode::SUCCESS),
+        RunStatus::Completed | RunStatus::Stuck { .. } | RunStatus::Decided { .. } => {
+            Ok(ExitCode::SUCCESS)
+        }
         RunStatus::Interrupted { t_s } => {
             eprintln!("interrupted at t = {t_s} s; the samples so far were written");
             Ok(ExitCode::from(signals.exit_code()))

@@ -34,10 +34,11 @@ pub struct Args {
         allow_hyphen_values = true
     )]
     history_heading: f64,
-    /// Fixed step of every run [s] (default 5e-4).
+    /// Fixed step of every run [s] (default 1.5e-3).
     #[arg(long = "dt-s")]
     dt_s: Option<f64>,
-    /// Integrator of every run (fixed step): `semi-implicit-euler` (default) or `rk4`.
+    /// Integrator of every run (fixed step): `implicit-euler` (default),
+    /// `semi-implicit-euler` or `rk4`.
     #[arg(long)]
     integrator: Option<String>,
     /// Hold time of each settled run [s].
