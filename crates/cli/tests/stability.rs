@@ -177,12 +177,15 @@ fn bad_arguments_and_scenarios_that_are_not_rovers_are_refused() {
 fn a_diverging_heading_is_recorded_and_the_study_still_finishes() {
     let dir = temp_dir("stability-diverged");
     // At 2 ms the semi-implicit Euler step cannot follow the wheels' critically damped springs
-    // (see `Procedure::standard`): every run diverges within a second.
+    // (see `Procedure::standard`): every run diverges within a second. (The default,
+    // `implicit-euler`, takes their damping implicitly and does not diverge there.)
     let out = roverdyn(&[
         "stability",
         "builtin:type-e",
         "--headings",
         "0,90",
+        "--integrator",
+        "semi-implicit-euler",
         "--dt-s",
         "2e-3",
         "--json",

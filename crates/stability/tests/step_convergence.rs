@@ -1,7 +1,7 @@
 //! The default procedure is converged in its step: Type-E's θ_tip at the default dt and at
 //! dt/2 agree, at the two headings where the step matters most (ψ = 135°: a bogie strikes its
-//! stop as the rover tips, and `implicit-euler` at 2 ms is 0.5° off there; ψ = 60°: the largest
-//! difference between dt and dt/2 over all 24 headings, 0.08°, `examples/stability_sweep.sh`).
+//! stop as the rover tips, and `implicit-euler` at 2 ms is 0.5° off there; ψ = 45°: the largest
+//! difference between dt and dt/2 over all 24 headings, 0.094°, `examples/stability_sweep.sh`).
 //!
 //! Tolerance 0.2°: the 0.1° for halving the step, plus 0.1° because each θ_tip is the
 //! middle of its own bracket at most 0.1° wide (two runs converged to the digit can still be
@@ -29,7 +29,7 @@ fn halving_the_default_step_moves_type_e_s_tipover_angle_by_less_than_a_tenth_of
     let standard = Procedure::standard();
     let mut half = standard;
     half.dt_s /= 2.0;
-    for heading_deg in [60.0, 135.0] {
+    for heading_deg in [45.0, 135.0] {
         let at_dt = tipover_deg(&rover, &standard, heading_deg);
         let at_half = tipover_deg(&rover, &half, heading_deg);
         assert!(
