@@ -10,8 +10,8 @@
 //!   azimuth ψ, in the rover's frame at yaw 0).
 //! - [`find_tipover`] brackets θ_tip with a ramp and bisects settled runs to
 //!   [`search::RESOLUTION_DEG`] ([`search`]); a run has tipped when the chassis has turned
-//!   [`watch::TIP_ROTATION_RAD`] from its start, or moved [`watch::STAND_TRAVEL_M`] (slid or
-//!   fell along the plane) ([`watch`]).
+//!   [`watch::TIP_ROTATION_RAD`] from its start, or every wheel's contact point has moved
+//!   [`watch::SLIDE_RADII`] of its radius (slid or fell along the plane) ([`watch`]).
 //! - [`run_study`] runs every heading at every height on a rayon pool ([`sweep`]);
 //!   [`output`] writes the tables, [`plots`] the figures.
 

@@ -221,7 +221,14 @@ pub fn run(
         return failed(format!("no column `{missing}`"));
     }
     let slope_at = |t: f64| profile.at(t);
-    let mut watch = TipWatch::new(root, &rover.wheels, &slope_at, keep_history);
+    let radii_m: Vec<f64> = rover
+        .spec
+        .contact
+        .wheels
+        .iter()
+        .map(|w| w.radius_m)
+        .collect();
+    let mut watch = TipWatch::new(root, &rover.wheels, &radii_m, &slope_at, keep_history);
     let verdict = watch_run(&mut sim, &mut watch, profile);
     Trial {
         verdict,

@@ -6,19 +6,21 @@ use nalgebra::{Rotation3, Vector3};
 use roverdyn_multibody::BodyId;
 use roverdyn_sim::{OutputError, Recorder, RunInfo, SampleRow, Summary};
 
-/// The chassis rotation relative to the ground past which the rover has tipped [rad]: 30°. A
-/// rover that stands is rotated only as far as its passive suspension lets the chassis turn
-/// while all its modules keep a wheel down (Type-E's side bogies stop at ±20°, its rear bogie
-/// at ±15°) plus the contact springs' millimetres; past that, the CoM has left the support
-/// and nothing turns it back. Tipping then accelerates (an inverted pendulum), so the
-/// threshold's exact value moves the detection time, not the verdict.
+/// The chassis rotation relative to the ground past which the rover has tipped [rad], the
+/// statics' threshold (see [`roverdyn_statics::TIP_ROTATION_RAD`] for why it is 45°).
 pub const TIP_ROTATION_RAD: f64 = roverdyn_statics::TIP_ROTATION_RAD;
 
-/// How far the root body may move from its start while the rover stands [m]: 5 cm. A
-/// standing rover moves by its springs' deflections (millimetres); one that slides or falls
-/// along the plane (no normal load left, or friction exceeded) cannot stand either, even if
-/// it does not turn.
-pub const STAND_TRAVEL_M: f64 = 0.05;
+/// The rover has slid, and cannot stand even if it does not turn, once every wheel's contact
+/// point has moved from its start by more than this many of its wheel's radii. A locked wheel
+/// held on its stuck springs moves by their deflections (millimetres) and its contact point
+/// migrates round the rim by r φ as the wheel tilts by φ with its leg; a standing rover tilts
+/// no wheel by a radian from its start (its chassis turns less than the tip threshold, 45°,
+/// and its legs by their stops), so one radius is above what any wheel of a standing rover
+/// moves, however far the suspension carries the chassis (Type-D's chassis is carried 7 cm by
+/// its rockers and bogies at their stops, the least-moved of its wheels' points 35 mm of a
+/// 71 mm radius, and it stands; the 5 cm of chassis travel this replaced called that tipped).
+/// Tipping is caught by the rotation; this catches a rover that slides without turning.
+pub const SLIDE_RADII: f64 = 1.0;
 
 /// One kept sample: time, slope, the chassis' pitch and rotation, and each wheel's load.
 #[derive(Clone, Debug, PartialEq)]
@@ -40,11 +42,15 @@ pub struct HistoryRow {
 pub struct TipWatch<'a> {
     root: BodyId,
     wheels: &'a [String],
+    radii_m: &'a [f64],
     slope_at: &'a dyn Fn(f64) -> f64,
     load_columns: Vec<usize>,
-    start: Option<(Rotation3<f64>, Vector3<f64>)>,
-    /// Time at which the rotation passed [`TIP_ROTATION_RAD`] or the root body travelled
-    /// [`STAND_TRAVEL_M`].
+    /// Per wheel, the columns of its contact point's x, y and z.
+    point_columns: Vec<[usize; 3]>,
+    /// The root body's attitude and each wheel's contact point at the first sample.
+    start: Option<(Rotation3<f64>, Vec<Vector3<f64>>)>,
+    /// Time at which the rotation passed [`TIP_ROTATION_RAD`] or every wheel's contact point
+    /// travelled [`SLIDE_RADII`] of its radius.
     pub tipped_at_s: Option<f64>,
     /// Per wheel, the time and slope at which its load first reached zero.
     pub liftoff: Vec<Option<(f64, f64)>>,
@@ -55,19 +61,22 @@ pub struct TipWatch<'a> {
 }
 
 impl<'a> TipWatch<'a> {
-    /// A watcher of `root` and of the contact `wheels` (component names); keeps the samples
-    /// when `keep_history`.
+    /// A watcher of `root` and of the contact `wheels` (component names) of radii `radii_m`;
+    /// keeps the samples when `keep_history`.
     pub fn new(
         root: BodyId,
         wheels: &'a [String],
+        radii_m: &'a [f64],
         slope_at: &'a dyn Fn(f64) -> f64,
         keep_history: bool,
     ) -> Self {
         Self {
             root,
             wheels,
+            radii_m,
             slope_at,
             load_columns: Vec::new(),
+            point_columns: Vec::new(),
             start: None,
             tipped_at_s: None,
             liftoff: vec![None; wheels.len()],
@@ -82,42 +91,62 @@ pub fn load_column(wheel: &str) -> String {
     format!("{wheel}.terrain.normal_force_n")
 }
 
+/// The position of column `name` in `columns`, or `usize::MAX` (read as NaN) if it is absent.
+fn column_index(columns: &[String], name: &str) -> usize {
+    columns.iter().position(|c| c == name).unwrap_or(usize::MAX)
+}
+
+/// The smallest distance, in its wheel's radii, that any wheel's contact point has moved from
+/// its start; a point that is not finite counts as moved without bound.
+fn least_wheel_travel_radii(start: &[Vector3<f64>], now: &[Vector3<f64>], radii_m: &[f64]) -> f64 {
+    start
+        .iter()
+        .zip(now)
+        .zip(radii_m)
+        .map(|((a, b), r)| (b - a).norm() / r)
+        .map(|d| if d.is_finite() { d } else { f64::INFINITY })
+        .fold(f64::INFINITY, f64::min)
+}
+
 impl Recorder for TipWatch<'_> {
     fn begin(&mut self, info: &RunInfo<'_>) -> Result<(), OutputError> {
         self.load_columns = self
             .wheels
             .iter()
+            .map(|w| column_index(info.columns, &load_column(w)))
+            .collect();
+        self.point_columns = self
+            .wheels
+            .iter()
             .map(|w| {
-                let name = load_column(w);
-                info.columns
-                    .iter()
-                    .position(|c| *c == name)
-                    .unwrap_or(usize::MAX)
+                ["x", "y", "z"]
+                    .map(|a| column_index(info.columns, &format!("{w}.terrain.contact_{a}_m")))
             })
             .collect();
         Ok(())
     }
 
     fn record(&mut self, sample: &SampleRow<'_>) -> Result<(), OutputError> {
-        let pose = sample.ws.body_pose(self.root);
-        let r = pose.rotation;
-        let (start, origin) = *self.start.get_or_insert((r, pose.translation));
-        let travel = (pose.translation - origin).norm();
+        let value = |k: usize| sample.values.get(k).copied().unwrap_or(f64::NAN);
+        let r = sample.ws.body_pose(self.root).rotation;
+        let points: Vec<Vector3<f64>> = self
+            .point_columns
+            .iter()
+            .map(|c| Vector3::new(value(c[0]), value(c[1]), value(c[2])))
+            .collect();
+        let (start, origins) = self.start.get_or_insert_with(|| (r, points.clone()));
+        let travel = least_wheel_travel_radii(origins, &points, self.radii_m);
         let relative = start.inverse() * r;
         let rotation = relative.angle();
         self.max_rotation_rad = self.max_rotation_rad.max(rotation);
         let slope = (self.slope_at)(sample.t);
-        let loads: Vec<f64> = self
-            .load_columns
-            .iter()
-            .map(|&k| sample.values.get(k).copied().unwrap_or(f64::NAN))
-            .collect();
+        let loads: Vec<f64> = self.load_columns.iter().map(|&k| value(k)).collect();
         for (first, &load) in self.liftoff.iter_mut().zip(&loads) {
             if first.is_none() && load <= 0.0 {
                 *first = Some((sample.t, slope));
             }
         }
-        if self.tipped_at_s.is_none() && (rotation > TIP_ROTATION_RAD || travel > STAND_TRAVEL_M) {
+        if self.tipped_at_s.is_none() && (rotation > TIP_ROTATION_RAD || travel > SLIDE_RADII) {
             self.tipped_at_s = Some(sample.t);
         }
         if let Some(h) = &mut self.history {
@@ -134,5 +163,26 @@ impl Recorder for TipWatch<'_> {
 
     fn finish(&mut self, _summary: &Summary) -> Result<(), OutputError> {
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_wheel_that_keeps_its_place_keeps_the_rover_from_sliding() {
+        let start = [Vector3::zeros(), Vector3::zeros()];
+        let radii = [0.1, 0.2];
+        // The first wheel has gone 1 m (lifted, carried by its swinging leg), the second has
+        // its contact point 5 cm round its rim: 0.25 of its radius.
+        let now = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 0.05, 0.0)];
+        assert_eq!(least_wheel_travel_radii(&start, &now, &radii), 0.25);
+        // Both gone: 0.25 m of a 0.1 m radius, and a point that is no longer reported.
+        let slid = [
+            Vector3::new(0.25, 0.0, 0.0),
+            Vector3::new(f64::NAN, 0.0, 0.0),
+        ];
+        assert_eq!(least_wheel_travel_radii(&start, &slid, &radii), 2.5);
     }
 }

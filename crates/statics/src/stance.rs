@@ -8,13 +8,19 @@
 //! wheel turns), and the sweep goes on in that shape. A passive joint with no wheel left down
 //! beyond it hangs in the air; it is held where it is (its swing would move the whole centre
 //! of mass by millimetres: Type-E's rear bogie, 20 kg with its centre of mass 0.1 m below its
-//! pivot, by under 2 mm over 15°). A passive joint without a stop on a lifted wheel's path is
-//! held where it is too: nothing in the model bounds its travel, so the prediction cannot
-//! follow it.
+//! pivot, by under 2 mm over 15°); so is one that still carries a wheel down but has no stop:
+//! nothing in the model bounds its travel, so the prediction cannot follow it. A joint on a
+//! lifted wheel's path that a loop closure ties to the joints still carrying (the hinge of a
+//! parallelogram leg: Type-D's, whose front legs have no stops) is not held: it cannot swing
+//! alone, and holding it would lock the rocker it hangs on (Type-D at ψ = 120° then stood
+//! rigid to 50.1°, where with its rockers free to turn to their stops it is predicted to tip
+//! at 33.1°, simulated 38.0°).
 //!
 //! The way an unbalanced rover goes is the statics' own: the motion on which gravity does the
 //! work that the least-squares loads leave unbalanced (`Equations::descent`), followed in
-//! steps of [`STEP_RAD`] with the wheels still down re-seated after each. Where it ends (which
+//! steps of [`STEP_RAD`] (a translation counted per [`REACH_M`]) with the wheels still down
+//! re-seated after each. A rover whose wheels have all left their places by a radius has slid
+//! and cannot stand. Where it ends (which
 //! stop catches it) is what the prediction needs; the path between is quasi-static and not
 //! the dynamics', which could overshoot a stop only in a simulation that is not settled.
 
@@ -34,11 +40,25 @@ use crate::{Liftoff, StandingRover, Support};
 /// path follows the unbalanced motion as it turns.
 pub(crate) const STEP_RAD: f64 = 0.1 * std::f64::consts::PI / 180.0;
 
-/// The chassis rotation from its standing attitude past which the rover has tipped [rad]: 30°,
-/// also the threshold of `roverdyn stability`'s watcher, which takes it from here (a rover that
+/// The chassis rotation from its standing attitude past which the rover has tipped [rad]: 45°,
+/// also the threshold of `roverdyn stability`'s watcher, which takes it from here. A rover that
 /// stands is turned only as far as its stops let the chassis go while every module keeps a
-/// wheel down; past that nothing turns it back).
-pub const TIP_ROTATION_RAD: f64 = std::f64::consts::PI / 6.0;
+/// wheel down, and past that nothing turns it back, so the threshold must lie above every
+/// standing shape: Type-D, with its rockers at their 20° stops and its bogies at 25°, stands
+/// with its chassis turned 28° to 29° (simulated at ψ = 120°, 32.5° to 38° of slope), too
+/// close to the 30° this once was. A rover that tips turns on past 90°.
+pub const TIP_ROTATION_RAD: f64 = std::f64::consts::PI / 4.0;
+
+/// The length that makes a translation's step comparable to a turn's [m]: a step of
+/// [`STEP_RAD`] moves the chassis by at most 1.7 mm, a rover's parts by as much as they move
+/// when it turns 0.1° about a point a metre away.
+const REACH_M: f64 = 1.0;
+
+/// A rover has slid, and cannot stand, once every wheel down has its contact point this many of
+/// its radii from where it stood: a wheel that keeps its place moves its contact point only
+/// round its rim, by r φ as it tilts by φ, and no wheel of a standing rover tilts by a radian
+/// (the same threshold as `roverdyn stability`'s watcher).
+const SLIDE_RADII: f64 = 1.0;
 
 /// Settling steps before the motion is declared unending (300° of turning at [`STEP_RAD`]).
 const MAX_SETTLE_STEPS: usize = 3000;
@@ -49,12 +69,16 @@ const SEAT_TOL_M: f64 = 1e-12;
 /// Newton iterations of one re-seat (it starts a [`STEP_RAD`] step away, so converges in 3).
 const SEAT_ITERS: usize = 8;
 
+/// A joint whose row in the orthonormal basis of admissible motions is below this is held by
+/// them: a genuine motion turns it by a share of order one, round-off leaves 1e-15.
+const SWING_TOL: f64 = 1e-9;
+
 /// How settling ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Settled {
     /// The rover stands with non-negative loads.
     Stands,
-    /// It turned past [`TIP_ROTATION_RAD`], lost every wheel, or found no stop.
+    /// It turned past [`TIP_ROTATION_RAD`], lost every wheel, slid, or found no stop.
     Tipped,
 }
 
@@ -118,12 +142,18 @@ impl<'r, 'a> Stance<'r, 'a> {
             .flat_map(|&s| passive_path(model, self.rover.supports[s].body))
             .collect();
         let locks = self.rover.initial_locks();
+        let swinging = self.swinging_joints(&carrying);
         let mut held_joints = Vec::new();
         for &s in &lifted {
             for j in passive_path(model, self.rover.supports[s].body) {
                 let free = !locks[j] && !self.hanging[j] && !self.stopped[j];
                 let unbounded = model.joints()[j].stop.is_none();
-                if free && (unbounded || !carrying.contains(&j)) {
+                let holds = if carrying.contains(&j) {
+                    unbounded
+                } else {
+                    swinging[j]
+                };
+                if free && holds {
                     self.hanging[j] = true;
                     held_joints.push(model.joints()[j].name.clone());
                 }
@@ -138,6 +168,29 @@ impl<'r, 'a> Stance<'r, 'a> {
                 .collect(),
             held_joints,
         }
+    }
+
+    /// Per joint: whether it can still turn with the chassis and every joint in `carrying`
+    /// held, i.e. swing alone in the air. A joint that a loop closure ties to a carrying joint
+    /// (a parallelogram's hinge under a lifted wheel) cannot: its travel is the carrying
+    /// joint's, bounded by that joint's stop, and holding it would lock the carrying joint too.
+    fn swinging_joints(&mut self, carrying: &[usize]) -> Vec<bool> {
+        let model = self.rover.model;
+        let mut held = self.held();
+        for (j, joint) in model.joints().iter().enumerate() {
+            held[j] |= carrying.contains(&j) || joint.kind == JointKind::Free;
+        }
+        let dofs = unlocked_dofs(model, &held);
+        let basis = admissible_motions(model, &self.q, &dofs, &mut self.ws);
+        model
+            .joints()
+            .iter()
+            .map(|joint| {
+                dofs.iter()
+                    .position(|&d| d == joint.v_offset)
+                    .is_some_and(|row| basis.row(row).norm() > SWING_TOL)
+            })
+            .collect()
     }
 
     /// Moves the rover at gravity `g_w` until it stands or has tipped; lift-offs on the way are
@@ -172,7 +225,8 @@ impl<'r, 'a> Stance<'r, 'a> {
                     last = Some(v);
                 }
             }
-            if self.down.is_empty() || self.chassis_rotation_rad() > TIP_ROTATION_RAD {
+            if self.down.is_empty() || self.chassis_rotation_rad() > TIP_ROTATION_RAD || self.slid()
+            {
                 return Settled::Tipped;
             }
         }
@@ -183,9 +237,9 @@ impl<'r, 'a> Stance<'r, 'a> {
     /// first stop it meets.
     fn descend(&mut self, v: &DVector<f64>, step_rad: f64) {
         let model = self.rover.model;
-        let turn = largest_rotation_rate(model, v);
+        let turn = largest_rate(model, v);
         if turn <= 0.0 {
-            // Only translations are unbalanced: nothing turns, nothing catches it.
+            // Nothing is unbalanced that moves: no step to take.
             self.q.fill(f64::NAN);
             return;
         }
@@ -293,6 +347,14 @@ impl<'r, 'a> Stance<'r, 'a> {
         self.down.sort_unstable();
     }
 
+    /// Whether every wheel down has moved [`SLIDE_RADII`] of its radius from where it stood.
+    fn slid(&self) -> bool {
+        self.down.iter().all(|&s| {
+            let (now, start) = (&self.supports[s], &self.rover.supports[s]);
+            (now.point_w - start.point_w).norm() > SLIDE_RADII * start.radius_m
+        })
+    }
+
     /// The contact points and the equations at the configuration now.
     fn rebuild(&mut self) {
         let model = self.rover.model;
@@ -332,15 +394,22 @@ impl<'r, 'a> Stance<'r, 'a> {
     }
 }
 
-/// The largest rotation rate in `v`: a 1-DoF revolute joint's rate or a free joint's |ω|.
-fn largest_rotation_rate(model: &Model, v: &DVector<f64>) -> f64 {
+/// The largest rate in `v`, a translation's counted per [`REACH_M`]: a 1-DoF joint's rate, a
+/// free joint's |ω| and its |v| / [`REACH_M`]. A motion that is nearly a translation (the
+/// rover sliding on wheels past their friction limit) turns little, and a step bounded by its
+/// turning alone would carry it kilometres.
+fn largest_rate(model: &Model, v: &DVector<f64>) -> f64 {
     model
         .joints()
         .iter()
         .map(|j| match j.kind {
             JointKind::Revolute { .. } => v[j.v_offset].abs(),
-            JointKind::Free => v.fixed_rows::<3>(j.v_offset).norm(),
-            JointKind::Prismatic { .. } | JointKind::Fixed => 0.0,
+            JointKind::Prismatic { .. } => v[j.v_offset].abs() / REACH_M,
+            JointKind::Free => {
+                let turning = v.fixed_rows::<3>(j.v_offset).norm();
+                turning.max(v.fixed_rows::<3>(j.v_offset + 3).norm() / REACH_M)
+            }
+            JointKind::Fixed => 0.0,
         })
         .fold(0.0, f64::max)
 }
