@@ -1,7 +1,7 @@
 //! Finding θ_tip at one heading: a ramp to bracket it, then bisection of settled runs.
 //!
 //! 1. **Ramp.** The slope rises at 10°/s until the chassis has turned past the tip threshold.
-//!    The slope at detection lags the true tip-over (the rover needs time to fall 30°), so it
+//!    The slope at detection lags the true tip-over (the rover needs time to turn past the threshold), so it
 //!    is an upper guess; the slope at which the first wheel lifted off is a lower guess (no
 //!    rover tips before a wheel has lost its load). Each wheel's lift-off slope on the ramp
 //!    gives the lift-off order.
