@@ -413,3 +413,40 @@ fn a_sphere_wheel_reports_its_lowest_point_in_the_principal_interval() {
         "{theta}, {phi}"
     );
 }
+
+/// The foot on a curved terrain is found by Newton with the projection's step cap: from a warm
+/// start 1.5 m away it needs at least travel / cap iterations, and once within a cap it
+/// converges quadratically (at most six more, as for the projection). Counted as the fewest
+/// iterations the search may be given and still succeed; the foot itself is the scanned
+/// closest point (a sphere's foot is its centre's closest terrain point). The terrain slopes
+/// along both axes (g_x · g_y = h_x h_y ≈ 0.16), so every term of the Jacobian matters.
+#[test]
+fn the_foot_on_a_wavy_slope_respects_the_step_cap_then_converges_quadratically() {
+    use roverdyn_geometry::contact::point_foot;
+    use roverdyn_geometry::shapes::EnvironmentSurface;
+    use roverdyn_geometry::terrain::FormulaTerrain;
+    let terrain = FormulaTerrain::parse("0.4*x + 0.4*y + 0.05*sin(3*x)").unwrap();
+    let c = Vector3::new(0.3, -0.2, 0.9);
+    let (global, _) = scanned_closest(&terrain, c, 0.0);
+    let env = EnvironmentSurface::Formula(terrain.clone());
+    // Along (1, 1), where the two tangents add: a length that subtracted them would be short.
+    let start = [c.x + 1.2, c.y + 0.9];
+    let cap = ProjectionOptions::default().max_step_m;
+    let foot_within = |max_iterations: usize| {
+        let opts = ProjectionOptions {
+            max_iterations,
+            ..ProjectionOptions::default()
+        };
+        point_foot(&env, c, Some(start), &opts)
+    };
+    let fewest = (1..200).find(|&n| foot_within(n).is_some()).unwrap();
+    let foot = foot_within(fewest).unwrap();
+    assert!(
+        ((c - foot.point).norm() - global).abs() < TOL_M,
+        "{foot:?} vs {global}"
+    );
+    let p_start = Vector3::new(start[0], start[1], terrain.height(start[0], start[1]));
+    let at_least = ((foot.point - p_start).norm() / cap).ceil() as usize;
+    assert!(fewest >= at_least, "{fewest} < {at_least}");
+    assert!(fewest <= at_least + 6, "{fewest} > {at_least} + 6");
+}

@@ -45,6 +45,65 @@ fn ellipsoid_curvatures_are_textbook() {
     }
 }
 
+/// The curvature bounds the single-contact check reads: for an ellipsoid, the principal
+/// curvatures at its six vertices are a_i / a_j² (do Carmo 1976 §3-3, as above), the extremes
+/// over the surface, so the bounds are the smallest and largest of them, by hand; every
+/// sampled curvature lies inside. A superellipsoid with an exponent above 2 has flat face
+/// centres (κ = 0) and no closed-form maximum: (0, ∞).
+#[test]
+fn curvature_bounds_are_the_vertex_curvatures_of_an_ellipsoid() {
+    use roverdyn_geometry::Surface;
+    let (a, b, c) = (0.5, 0.3, 0.2);
+    let e = Superellipsoid::ellipsoid([a, b, c]).unwrap();
+    let bounds = e.curvature_bounds().unwrap();
+    // Smallest c/a² = 0.8 /m, largest a/c² = 12.5 /m.
+    assert!((bounds.min - c / (a * a)).abs() < 1e-12, "{bounds:?}");
+    assert!((bounds.max - a / (c * c)).abs() < 1e-12, "{bounds:?}");
+    for i in 0..20 {
+        for j in 0..20 {
+            let th = -1.45 + 2.9 * i as f64 / 19.0;
+            let ph = -3.1 + 6.2 * j as f64 / 19.0;
+            let k = LocalGeometry::outward(&e, th, ph)
+                .unwrap()
+                .principal_curvatures();
+            assert!(
+                k[0] >= bounds.min - 1e-9 && k[1] <= bounds.max + 1e-9,
+                "{k:?}"
+            );
+        }
+    }
+    for (p, q) in [(2, 4), (4, 4), (4, 8)] {
+        let s = Superellipsoid::new([a, b, c], p, q).unwrap();
+        let bounds = s.curvature_bounds().unwrap();
+        assert_eq!(
+            (bounds.min, bounds.max),
+            (0.0, f64::INFINITY),
+            "p = {p}, q = {q}"
+        );
+    }
+}
+
+/// An obstacle's azimuth φ is reported in [−π, π), where its parametrisation is written: a
+/// foot below the rock's equator on its −z side has φ < 0.
+#[test]
+fn an_obstacle_reports_its_azimuth_in_the_principal_interval() {
+    use roverdyn_geometry::contact::point_foot;
+    let rock = EnvironmentSurface::Obstacle(Superellipsoid::sphere(0.3).unwrap());
+    let c = Vector3::new(0.4, -0.2, -0.5);
+    let foot = point_foot(&rock, c, Some([0.3, -2.0]), &ProjectionOptions::default()).unwrap();
+    let phi = foot.uv[1];
+    assert!(
+        (-std::f64::consts::PI..std::f64::consts::PI).contains(&phi),
+        "{phi}"
+    );
+    // d = (cos θ cos φ, sin θ, cos θ sin φ): φ = atan2(z, x) of the direction.
+    assert!((phi - c.z.atan2(c.x)).abs() < 1e-9, "{phi}");
+    assert!(
+        (foot.point - c * (0.3 / c.norm())).norm() < 1e-9,
+        "{foot:?}"
+    );
+}
+
 /// A rounded box (exponents 8) is convex: every principal curvature ≥ 0 (up to rounding).
 #[test]
 fn rounded_box_is_convex_and_smooth() {
