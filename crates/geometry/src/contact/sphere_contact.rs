@@ -218,4 +218,29 @@ mod tests {
             }
         }
     }
+
+    /// A pit tighter than the wheel (bottom curvature |H|/σ² = 10 /m against the wheel's
+    /// 1/r = 3.3 /m) has no locally unique closest pair at its bottom: the relative curvature
+    /// is negative there, so the shortcut leaves it to the general search, as the projection
+    /// refuses it.
+    #[test]
+    fn a_pit_tighter_than_the_wheel_is_left_to_the_general_search() {
+        use crate::terrain::{GaussianHill, GaussianHills};
+        let pit = EnvironmentSurface::GaussianHills(GaussianHills {
+            base_m: 0.0,
+            hills: vec![GaussianHill {
+                centre_m: [0.0, 0.0],
+                height_m: -0.1,
+                sigma_m: 0.1,
+            }],
+        });
+        let wheel = WheelSurface::Sphere(Sphere { radius_m: 0.3 });
+        let x_12 = Pose::new(
+            UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, 0.0).into(),
+            Vector3::new(0.0, 0.0, 0.25),
+        );
+        let opts = ProjectionOptions::default();
+        // The warm start is the pit's bottom, a stationary point of the distance.
+        assert!(sphere_contact(&pit, &wheel, &x_12, Some([0.0, 0.0]), &opts).is_none());
+    }
 }

@@ -175,4 +175,28 @@ mod tests {
         }
         assert!(checked > 1000, "{checked} poses");
     }
+
+    /// The closed form makes the general record's checks: a non-finite input is an error, not a
+    /// solution with NaNs in it, and the sphere's frame near a pole of its parameters (θ → ±π/2,
+    /// where g_φ = r cos θ (…) vanishes) is degenerate, as `LocalGeometry` judges it.
+    #[test]
+    fn a_non_finite_foot_or_a_pole_is_an_error() {
+        let plane = Plane { height_m: 0.1 };
+        let sphere = Sphere { radius_m: 0.3 };
+        let x_12 = Pose::new(
+            Rotation3::from_axis_angle(&Vector3::x_axis(), 1.2),
+            Vector3::new(0.2, -0.4, 0.5),
+        );
+        let nan_foot = sphere_on_plane(&plane, &sphere, &x_12, [f64::NAN, 0.0], [0.1, -1.4]);
+        assert!(
+            matches!(nan_foot, Err(GeometryError::NonFinite { .. })),
+            "{nan_foot:?}"
+        );
+        let near_pole = std::f64::consts::FRAC_PI_2 - 1e-13;
+        let pole = sphere_frame(sphere.radius_m, near_pole, 0.3);
+        assert!(
+            matches!(pole, Err(GeometryError::Degenerate { .. })),
+            "{pole:?}"
+        );
+    }
 }
