@@ -138,13 +138,23 @@ mod tests {
         assert!(rock.terrain_height_m(0.0, 0.0).is_err());
     }
 
-    /// A query past a surface's domain names the surface, so a user can tell which of a
-    /// scene's obstacles or wheels it was.
+    /// A query past a surface's domain, or a non-finite one, names the surface, so a user can
+    /// tell which of a scene's surfaces it was.
     #[test]
-    fn a_query_outside_an_obstacle_s_domain_names_the_obstacle() {
+    fn a_failed_query_names_the_surface() {
         let rock = EnvironmentSurface::Obstacle(Superellipsoid::sphere(0.1).unwrap());
         let err = crate::LocalGeometry::outward(&rock, 2.0, 0.0).unwrap_err();
         assert!(err.to_string().starts_with("superellipsoid:"), "{err}");
+        let plane = EnvironmentSurface::Plane(Plane { height_m: 0.0 });
+        let ramp = EnvironmentSurface::InclinedPlane(InclinedPlane {
+            slope_rad: 0.2,
+            downhill_azimuth_rad: 0.0,
+            height_m: 0.0,
+        });
+        for (surface, name) in [(plane, "plane"), (ramp, "inclined_plane")] {
+            let err = surface.terrain_height_m(f64::NAN, 0.0).unwrap_err();
+            assert!(err.to_string().starts_with(&format!("{name}:")), "{err}");
+        }
     }
 
     #[test]
