@@ -257,6 +257,22 @@ fn the_ball_example_rolls_down_its_slope_as_rigid_body_mechanics_predicts() {
     // The spin matches the speed: ω = v / r about the axle (body y).
     let v = a * t;
     assert!((last[col("float.wy")] - v / 0.2).abs() < 1e-3 * v / 0.2);
+    // The speed: under constant acceleration the last 10 ms chord is exactly v(t − 5 ms).
+    let before = &rows[rows.len() - 2];
+    let (cx, cz) = (
+        last[col("float.px")] - before[col("float.px")],
+        last[col("float.pz")] - before[col("float.pz")],
+    );
+    let dt = t - before[0];
+    let chord_speed = cx.hypot(cz) / dt;
+    assert!(
+        (chord_speed - a * (t - dt / 2.0)).abs() < 1e-3 * v,
+        "speed {chord_speed} m/s"
+    );
+    // The header's figures for these references (to its digits): a, ½ a t², v and v / r at 2 s.
+    assert!((t - 2.0).abs() < 1e-9);
+    assert!((a - 2.39658).abs() < 5e-6 && (0.5 * a * t * t - 4.79317).abs() < 5e-6);
+    assert!((v - 4.79317).abs() < 5e-6 && (v / 0.2 - 23.9658).abs() < 5e-5);
     // The ball stays in contact and carries m g cos α on the slope.
     let normal = last[col("ball_contact.terrain.normal_force_n")];
     assert!(

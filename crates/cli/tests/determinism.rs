@@ -1,13 +1,14 @@
 //! Determinism: every example's `timeseries.csv` has the SHA-256 committed in
 //! `determinism.sha256` beside this file, so a change that moves any number by one bit is seen.
+//! The same runs then check the result numbers the examples' headers state (`header_claims`).
 
+mod common;
+mod header_claims;
+
+use common::repo;
 use sha2::{Digest, Sha256};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// `(hash, example)` pairs of `determinism.sha256` (`sha256sum` format).
 fn committed_hashes() -> Vec<(String, String)> {
@@ -69,7 +70,6 @@ fn every_example_reproduces_its_committed_time_series_hash() {
             moved.push(format!("{got}  {name} (committed {expected})"));
         }
     }
-    std::fs::remove_dir_all(&out).unwrap();
     assert!(
         moved.is_empty(),
         "the time series of these examples changed:\n{}\nIf the change is intended, put the new \
@@ -77,4 +77,8 @@ fn every_example_reproduces_its_committed_time_series_hash() {
          numbers moved.",
         moved.join("\n")
     );
+    for (_, name) in &committed {
+        header_claims::check(name, &out.join(name));
+    }
+    std::fs::remove_dir_all(&out).unwrap();
 }

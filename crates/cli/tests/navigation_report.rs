@@ -30,4 +30,11 @@ fn run_reports_every_waypoint_of_the_navigation_example() {
             "{line}"
         );
     }
+    // The header's "the last at t = 52.3 s", to its digits.
+    let last_s: f64 = lines[3]
+        .trim_start_matches("locomotion: waypoint 3 reached at t = ")
+        .trim_end_matches(" s")
+        .parse()
+        .unwrap_or_else(|e| panic!("{}: {e}", lines[3]));
+    assert!((last_s - 52.3).abs() < 0.05, "{}", lines[3]);
 }

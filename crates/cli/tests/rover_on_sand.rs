@@ -229,10 +229,65 @@ fn every_wheel_of_the_traversing_rover_matches_the_steady_state_solver() {
     let drivetrain = span("audit.drivetrain.supplied_j");
     println!("supplies gave {drivetrain:.6} J in the last second, Σ V i = {electrical:.6} W");
     assert!((drivetrain - electrical).abs() < 1e-5 * electrical);
+    assert_flat_header_numbers(&col, electrical);
+    // The header's "3.8 N m (front) and 5.5 N m (rear) the wheels need", to its digits.
+    for w in WHEELS {
+        let torque = wheels[w].torque_nm;
+        let stated = if w.starts_with('f') { 3.8 } else { 5.5 };
+        assert!((torque - stated).abs() < 0.05, "{w} needs {torque} N m");
+    }
     // RK4 at 0.2 ms: measured 1.2e-8 of the supply, almost all of it from the first
     // half-second, when the wheels creep at the rest speed where the rolling forces fade in.
     assert_audit_closes(&out, end, 1e-6);
     std::fs::remove_dir_all(out).unwrap();
+}
+
+/// The steady-traverse numbers `examples/rover_on_sand.toml`'s header states, to the digits it
+/// writes them with (half a unit of the last digit), from the end-of-run sample `col`;
+/// `electrical` is Σ V·i there.
+fn assert_flat_header_numbers(col: &dyn Fn(&str) -> f64, electrical: f64) {
+    let near = |got: f64, stated: f64, half_digit: f64, what: &str| {
+        assert!(
+            (got - stated).abs() < half_digit,
+            "{what}: {got}, header {stated}"
+        );
+    };
+    let speed = col("float.vx");
+    near(speed, 0.190, 5e-4, "speed [m/s]");
+    for w in WHEELS {
+        let slip = col(&format!("wheel_{w}_contact.terrain.slip"));
+        near(slip, 0.37, 5e-3, "slip");
+        let soil = col(&format!("audit.wheel_{w}_contact.dissipated_w"));
+        let stated = if w.starts_with('f') { 7.5 } else { 11.2 };
+        near(soil, stated, 0.05, &format!("soil power under {w} [W]"));
+    }
+    let sum = |name: &str| -> f64 {
+        WHEELS
+            .iter()
+            .map(|w| col(&format!("drivetrain.drive_{w}.{name}")))
+            .sum()
+    };
+    let soil: f64 = WHEELS
+        .iter()
+        .map(|w| col(&format!("audit.wheel_{w}_contact.dissipated_w")))
+        .sum();
+    near(electrical, 92.2, 0.05, "supplied [W]");
+    near(soil, 37.3, 0.05, "soil [W]");
+    near(
+        col("drivetrain.dissipated_w"),
+        55.0,
+        0.05,
+        "drivetrains [W]",
+    );
+    near(sum("gear_friction_loss_w"), 46.7, 0.05, "gear friction [W]");
+    near(sum("winding_loss_w"), 6.3, 0.05, "windings [W]");
+    near(
+        sum("rotor_friction_loss_w"),
+        2.0,
+        0.05,
+        "rotor friction [W]",
+    );
+    near(electrical / speed, 486.0, 0.5, "energy per metre [J/m]");
 }
 
 #[test]
@@ -256,7 +311,13 @@ fn the_rover_climbs_a_gentle_sandy_slope_and_slides_back_from_a_steeper_one() {
     );
     assert!((pull - weight * alpha.sin()).abs() < 1e-5 * weight);
     assert!((normal - weight * alpha.cos()).abs() < 1e-5 * weight);
+    // The header's M g sin α = 13.7 N, and the climbing slip, about 0.53 (both to their digits).
+    assert!((weight * alpha.sin() - 13.7).abs() < 0.05);
     let at = table(&out);
+    for w in WHEELS {
+        let slip = at(&format!("wheel_{w}_contact.terrain.slip"), end);
+        assert!((slip - 0.53).abs() < 5e-3, "{w} climbs at slip {slip}");
+    }
     assert!(
         at("float.vx", end) > 0.1,
         "climbing at {} m/s",
@@ -311,4 +372,10 @@ fn the_rover_climbs_a_gentle_sandy_slope_and_slides_back_from_a_steeper_one() {
     let deg = g["gradeability_deg"].as_f64().unwrap();
     println!("gradeability {deg:.3} deg at slip {}", g["slip"]);
     assert!(deg > 2.0 && deg < 6.0, "gradeability {deg} deg");
+    // The header's figures: the largest drawbar pull 5.8 N, about 6 % of the load (one digit:
+    // within 0.5 %), a gradeability of 3.4°.
+    let pull = g["drawbar_pull_n"].as_f64().unwrap();
+    assert!((pull - 5.8).abs() < 0.05, "largest drawbar pull {pull} N");
+    assert!((pull / (MASS_KG * 9.81 / 4.0) - 0.06).abs() < 5e-3);
+    assert!((deg - 3.4).abs() < 0.05, "gradeability {deg} deg");
 }

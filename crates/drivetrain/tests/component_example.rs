@@ -65,10 +65,10 @@ fn electrical_energy_in_equals_stored_change_plus_dissipation() {
         + out.series.column("energy.kinetic").unwrap()[0];
     let dh = last(&out, "energy.kinetic") + last(&out, "energy.potential") - h0;
     println!("supplied {supplied:.4} J = ΔH {dh:.4} J + dissipated {dissipated:.4} J");
-    // The numbers the example's header states.
-    assert!((supplied - 37.53).abs() < 0.01, "{supplied}");
-    assert!((dh - 6.08).abs() < 0.01, "{dh}");
-    assert!((dissipated - 31.45).abs() < 0.01, "{dissipated}");
+    // The numbers the example's header states, to its digits (half a unit of the last).
+    assert!((supplied - 37.53).abs() < 5e-3, "{supplied}");
+    assert!((dh - 6.08).abs() < 5e-3, "{dh}");
+    assert!((dissipated - 31.45).abs() < 5e-3, "{dissipated}");
     // The only source is the supply: the component's supplied power is V·i at every sample.
     let p_src = out.series.column("drivetrain.supplied_w").unwrap();
     let p_el = out.series.column("drivetrain.supply_power_w").unwrap();
@@ -117,14 +117,21 @@ fn the_port_torque_is_what_lifts_the_pendulum() {
         .unwrap();
     let flow = out.series.column("drivetrain.pendulum.joint.flow").unwrap();
     // The motor can at most hold the pendulum where the stall torque N k V / R balances gravity
-    // (the smoothed Coulomb friction vanishes at rest): θ∞ = asin(31.5 / 49.05) = 0.697 rad.
-    let theta_inf = (N * K_NM_PER_A * V / R_OHM / MGL_NM).asin();
+    // (the smoothed Coulomb friction vanishes at rest): θ∞ = asin(31.5 / 49.05) = 0.698 rad, the
+    // header's figures.
+    let stall_nm = N * K_NM_PER_A * V / R_OHM;
+    let theta_inf = (stall_nm / MGL_NM).asin();
+    assert!((stall_nm - 31.5).abs() < 0.05 && (theta_inf - 0.698).abs() < 5e-4);
     assert!(q.iter().all(|&x| (0.0..theta_inf).contains(&x)));
+    // The header's "at t = 4 s the pendulum is at θ = 0.499 rad drawing 6.2 A", to the digits
+    // it writes (half a unit of the last digit).
+    let current = last(&out, "drivetrain.motor_current_a");
     assert!(
-        *q.last().unwrap() > 0.45,
+        (*q.last().unwrap() - 0.499).abs() < 5e-4,
         "the pendulum rose to {} rad",
         q.last().unwrap()
     );
+    assert!((current - 6.2).abs() < 0.05, "current at 4 s: {current} A");
     // The port's flow is the joint rate, and its effort the torque in the pendulum's equation
     // m l² θ̈ = τ − m g l sin θ: checked with θ̈ by central differences of the sampled rate
     // (Δt = 10 ms; error Δt² θ⁗/6, with θ varying on the 0.1–1 s scale: < 1e-2 of the torque).
