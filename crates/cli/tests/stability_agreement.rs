@@ -4,13 +4,21 @@
 //!
 //! Left and right headings mirror each other in both (the tables are symmetric to the last
 //! digit, and `statics_builtin.rs` checks the prediction's symmetry), so only 0..180° is run.
-//! The headings of 0:180:30 left out disagree by more than the tolerance, for causes not yet
-//! found, measured with this commit (simulated / predicted, degrees):
-//! - Type-E: 60° 50.73 / 46.96; 150° 48.22 / 49.70; 180° 48.75 / 50.45.
-//! - Type-D: 30° 42.09 / 53.15; 60° 43.68 / 51.26; 120° 38.00 / 33.06; 150° 30.54 / 26.23;
-//!   180° 30.80 / 34.51.
-//! - rocker-bogie: 0° 53.69 / 55.82; 30° 56.36 / 60.88; 60° 53.25 / 62.25; 120° 47.17 / 52.06;
-//!   150° 48.15 / 49.72.
+//! The headings of 0:180:30 left out disagree by more than the tolerance, measured with this
+//! commit (simulated / predicted, degrees):
+//! - Type-E: 60° 50.75 / 46.96; 150° 48.25 / 49.70; 180° 48.67 / 50.45.
+//! - Type-D: 120° 37.97 / 33.06; 150° 31.38 / 26.23; 180° 30.78 / 34.51.
+//! - rocker-bogie: 0° 54.08 / 55.82; 30° 56.46 / 60.88; 60° 53.39 / 62.25; 120° 47.15 / 52.06;
+//!   150° 48.13 / 49.72.
+//!
+//! One cause is seen (Type-D at 120°): after the front wheel lifts (26.4° in both), the
+//! simulated rocker turns to about 10° and is held there by its wheels' stretched tangential
+//! springs until 35°, then snaps to its stop as the other front wheel lifts, and stands on four
+//! wheels to 38°. The prediction's springs carry no preload: each balance starts them unloaded
+//! at the shape it stands in, so the mode the lifted wheel freed is resisted only by springs
+//! fighting one another, their forces leave Coulomb's cone, and the wheels that slide let the
+//! rover go until every wheel has slid a radius (33.1°). Tangential anchors carried from shape
+//! to shape (the simulation's own spring model) are what it lacks.
 //!
 //! They are not in this test, and its tolerance is not widened to take them in.
 
@@ -36,7 +44,7 @@ const TOLERANCE_DEG: f64 = 1.0;
 /// The headings checked per rover.
 const CASES: [(&str, &str); 3] = [
     ("type-e", "0,30,90,120"),
-    ("type-d", "0,90"),
+    ("type-d", "0,30,60,90"),
     ("rocker-bogie", "90,180"),
 ];
 

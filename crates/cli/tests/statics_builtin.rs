@@ -135,3 +135,30 @@ fn every_builtin_rover_carries_its_weight_and_tips_alike_to_the_left_and_right()
         }
     }
 }
+
+/// Type-D's parallelogram hinges have no stops, but each is tied by its loop to a rocker or
+/// bogie pivot that has one, so no lift-off may hold one where it is: holding the carrier's
+/// hinge when a middle wheel lifts would lock that side's rocker through the parallelogram
+/// (at ψ = 30° the rover then stood rigid to 53.2°, where the simulation tips at 42.1° and the
+/// prediction with the rocker free to its stop gives 42.3°).
+#[test]
+fn type_d_never_holds_a_parallelogram_hinge_its_loop_ties_to_a_stopped_pivot() {
+    let s = builtin("type-d");
+    let rover = standing(&s);
+    for psi_deg in [15.0_f64, 30.0, 60.0, 120.0, 180.0] {
+        let p = tipover(&rover, psi_deg.to_radians()).unwrap();
+        for l in &p.liftoffs {
+            let hinges: Vec<&String> = l
+                .held_joints
+                .iter()
+                .filter(|j| j.starts_with("hinge_"))
+                .collect();
+            assert!(
+                hinges.is_empty(),
+                "ψ = {psi_deg}°: lifting {:?} at {:.2}° held {hinges:?}",
+                l.names,
+                l.slope_rad.to_degrees()
+            );
+        }
+    }
+}

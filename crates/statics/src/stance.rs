@@ -8,8 +8,8 @@
 //! wheel turns), and the sweep goes on in that shape. A passive joint with no wheel left down
 //! beyond it hangs in the air; it is held where it is (its swing would move the whole centre
 //! of mass by millimetres: Type-E's rear bogie, 20 kg with its centre of mass 0.1 m below its
-//! pivot, by under 2 mm over 15°); so is one that still carries a wheel down but has no stop:
-//! nothing in the model bounds its travel, so the prediction cannot follow it. A joint on a
+//! pivot, by under 2 mm over 15°); so is one that still carries a wheel down and that nothing
+//! bounds (no stop of its own, nor one a loop ties it to): the prediction cannot follow it. A joint on a
 //! lifted wheel's path that a loop closure ties to the joints still carrying (the hinge of a
 //! parallelogram leg: Type-D's, whose front legs have no stops) is not held: it cannot swing
 //! alone, and holding it would lock the rocker it hangs on (Type-D at ψ = 120° then stood
@@ -143,13 +143,13 @@ impl<'r, 'a> Stance<'r, 'a> {
             .collect();
         let locks = self.rover.initial_locks();
         let swinging = self.swinging_joints(&carrying);
+        let unbounded = self.unbounded_joints();
         let mut held_joints = Vec::new();
         for &s in &lifted {
             for j in passive_path(model, self.rover.supports[s].body) {
                 let free = !locks[j] && !self.hanging[j] && !self.stopped[j];
-                let unbounded = model.joints()[j].stop.is_none();
                 let holds = if carrying.contains(&j) {
-                    unbounded
+                    unbounded[j]
                 } else {
                     swinging[j]
                 };
@@ -180,7 +180,28 @@ impl<'r, 'a> Stance<'r, 'a> {
         for (j, joint) in model.joints().iter().enumerate() {
             held[j] |= carrying.contains(&j) || joint.kind == JointKind::Free;
         }
-        let dofs = unlocked_dofs(model, &held);
+        self.turning_with(&held)
+    }
+
+    /// Per joint: whether nothing bounds its travel, i.e. it has no stop and still turns with
+    /// the chassis and every joint that has a stop held. A stop-less joint that a loop closure
+    /// ties to one with a stop (the hinges of Type-D's parallelograms, slaved to their rocker or
+    /// bogie pivot) is bounded by that stop, and holding it would lock the pivot too (Type-D at
+    /// ψ = 30°, its carrier's hinge held when a middle wheel lifts, then stood rigid to 53.2°;
+    /// with the rocker free to its stop it is predicted to tip at 42.3°, simulated 42.1°).
+    fn unbounded_joints(&mut self) -> Vec<bool> {
+        let model = self.rover.model;
+        let mut held = self.held();
+        for (j, joint) in model.joints().iter().enumerate() {
+            held[j] |= joint.stop.is_some() || joint.kind == JointKind::Free;
+        }
+        self.turning_with(&held)
+    }
+
+    /// Per joint: whether some admissible motion with the joints `held` held turns it.
+    fn turning_with(&mut self, held: &[bool]) -> Vec<bool> {
+        let model = self.rover.model;
+        let dofs = unlocked_dofs(model, held);
         let basis = admissible_motions(model, &self.q, &dofs, &mut self.ws);
         model
             .joints()
