@@ -41,7 +41,15 @@ pub struct Scenario {
 impl Scenario {
     /// What looks unstable before the run starts ([`crate::stability`]); one message each.
     pub fn warnings(&self) -> Vec<String> {
-        crate::stability::contact_step_warnings(&self.spec, &self.model)
+        let mut warnings = crate::stability::contact_step_warnings(&self.spec, &self.model);
+        // A scenario whose components cannot be built says why when the run builds them.
+        if let Ok(components) = self.components() {
+            warnings.extend(crate::stability::component_step_warnings(
+                &components,
+                &self.settings,
+            ));
+        }
+        warnings
     }
 
     /// What looks wrong in the first sample, given its `columns` and `row` (a wheel that starts

@@ -7,11 +7,24 @@
 //! stability function R(iy) of RK4). The wheel's own body mass is the smallest mass the spring
 //! can move, so the bound is on the safe side: a wheel whose body is rigidly joined to a heavy
 //! chassis may be stable above it. The adaptive method chooses its own steps and is not checked.
+//!
+//! A component state with a stiff self-term `ẋ = λ x` (λ < 0: a motor winding's `−R/L`) is the
+//! other bound: an explicit method is stable on it only while `h|λ|` stays inside its interval
+//! on the negative real axis, 2 for explicit Euler (what semi-implicit Euler does to component
+//! states) and 2.785 for RK4 (Hairer & Wanner, *Solving ODEs II*, §IV.2, Fig. 2.1). The
+//! exponential and implicit-damping methods take that term exactly or linearly implicitly, and
+//! have no such bound.
 
 use roverdyn_integrators::IntegratorKind;
 use roverdyn_multibody::Model;
 
-use crate::spec::ScenarioSpec;
+use roverdyn_system::Component;
+
+use crate::spec::{ScenarioSpec, SimSettings};
+
+/// Where RK4's stability function `1 + z + z²/2 + z³/6 + z⁴/24` leaves the unit disc on the
+/// negative real axis, `z = −2.78529…` (the root of `|R(z)| = 1` there).
+const RK4_REAL_AXIS_BOUND: f64 = 2.785_293_563_405_282;
 
 /// The largest h·ω for which `kind` is stable on an undamped oscillator, or `None` when the
 /// method picks its own step.
@@ -24,6 +37,52 @@ pub fn oscillator_step_bound(kind: IntegratorKind) -> Option<f64> {
         IntegratorKind::Rk4 | IntegratorKind::Etdrk4 => Some(2.0 * std::f64::consts::SQRT_2),
         IntegratorKind::Dopri5 => None,
     }
+}
+
+/// The largest `h|λ|` for which `kind` is stable on a decaying state `ẋ = λ x`, or `None` when
+/// it takes stiff self-terms exactly or implicitly, or picks its own step.
+pub fn decay_step_bound(kind: IntegratorKind) -> Option<f64> {
+    match kind {
+        // Component states take an explicit Euler step: |1 + hλ| ≤ 1.
+        IntegratorKind::SemiImplicitEuler => Some(2.0),
+        IntegratorKind::Rk4 => Some(RK4_REAL_AXIS_BOUND),
+        IntegratorKind::ImplicitEuler | IntegratorKind::Etdrk4 | IntegratorKind::Dopri5 => None,
+    }
+}
+
+/// One message per component whose stiffest self-term (`Component::stiff_diagonal` at its
+/// initial states) is faster than the step can follow, naming the component, the time
+/// constant and the step it needs.
+pub fn component_step_warnings(
+    components: &[Box<dyn Component>],
+    settings: &SimSettings,
+) -> Vec<String> {
+    let Some(bound) = decay_step_bound(settings.integrator) else {
+        return Vec::new();
+    };
+    let mut warnings = Vec::new();
+    for c in components {
+        let n = c.n_states();
+        if n == 0 {
+            continue;
+        }
+        let (mut x, mut lambda, mut weight) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        c.initial_states(&mut x);
+        c.stiff_diagonal(&x, &mut lambda, &mut weight);
+        let fastest = lambda.iter().map(|l| -l).fold(0.0, f64::max);
+        let h_lambda = settings.dt_s * fastest;
+        if h_lambda > bound {
+            warnings.push(format!(
+                "component `{}`: a state decays with time constant {:.3e} s (a motor winding's L/R), and dt_s = {:e} s gives h·|λ| = {h_lambda:.3}, above the {bound:.3} within which {} is stable; the run will likely diverge (lower dt_s below {:.3e} s, or take integrator = \"etdrk4\" or \"implicit-euler\", which step it exactly or implicitly)",
+                c.name(),
+                1.0 / fastest,
+                settings.dt_s,
+                settings.integrator,
+                bound / fastest
+            ));
+        }
+    }
+    warnings
 }
 
 /// One message per wheel or contact body whose normal contact spring is stiffer than the step
@@ -110,5 +169,24 @@ mod tests {
         };
         let b = oscillator_step_bound(IntegratorKind::Rk4).unwrap();
         assert!(r2(b * (1.0 - 1e-6)) < 1.0 && r2(b * (1.0 + 1e-6)) > 1.0);
+    }
+
+    #[test]
+    fn the_decay_bounds_are_where_the_stability_functions_leave_the_unit_disc() {
+        let euler = |z: f64| 1.0 + z;
+        let rk4 = |z: f64| 1.0 + z + z * z / 2.0 + z.powi(3) / 6.0 + z.powi(4) / 24.0;
+        for (kind, r) in [
+            (
+                IntegratorKind::SemiImplicitEuler,
+                &euler as &dyn Fn(f64) -> f64,
+            ),
+            (IntegratorKind::Rk4, &rk4),
+        ] {
+            let b = decay_step_bound(kind).unwrap();
+            assert!(r(-b * (1.0 - 1e-9)).abs() < 1.0, "{kind} inside");
+            assert!(r(-b * (1.0 + 1e-9)).abs() > 1.0, "{kind} outside");
+        }
+        assert_eq!(decay_step_bound(IntegratorKind::Etdrk4), None);
+        assert_eq!(decay_step_bound(IntegratorKind::ImplicitEuler), None);
     }
 }

@@ -130,6 +130,46 @@ fn a_body_contact_spring_too_stiff_for_the_step_is_warned_about() {
 }
 
 #[test]
+fn a_motor_winding_too_fast_for_the_step_is_warned_about() {
+    // The example's winding: R = 0.299 Ω, L = 0.082 mH, so λ = −R/L and RK4 is stable on it
+    // for h < 2.7853 L/R = 0.764 ms (the file's 0.1 ms is well inside).
+    let (path, text) = example("dc_motor_pendulum.toml");
+    let build = |sets: &[&str]| {
+        let overrides: Vec<_> = sets
+            .iter()
+            .map(|s| roverdyn_scenario::Override::parse(s).unwrap())
+            .collect();
+        roverdyn_scenario::parse_spec_with(&path, &text, &overrides)
+            .unwrap()
+            .build()
+            .unwrap()
+    };
+    let bound_s = 2.785_293_563_405_282 * 0.082e-3 / 0.299;
+    assert!(build(&[]).warnings().is_empty());
+    let coarse = build(&["simulation.dt_s=1e-3"]).warnings();
+    assert_eq!(coarse.len(), 1, "{coarse:?}");
+    assert!(coarse[0].starts_with("component `"), "{coarse:?}");
+    assert!(
+        coarse[0].contains(&format!("below {bound_s:.3e} s")),
+        "{coarse:?}"
+    );
+    // Just inside and just outside the bound: the warning's edge is the stability edge.
+    let at = |share: f64| {
+        let dt = share * bound_s;
+        let (step, sample) = (
+            format!("simulation.dt_s={dt}"),
+            format!("output.sample_interval_s={dt}"),
+        );
+        build(&[&step, &sample]).warnings()
+    };
+    assert!(at(0.999).is_empty());
+    assert_eq!(at(1.001).len(), 1);
+    // The exponential method takes the winding exactly.
+    let exact = build(&["simulation.dt_s=1e-3", "simulation.integrator=\"etdrk4\""]);
+    assert!(exact.warnings().is_empty());
+}
+
+#[test]
 fn drivetrain_errors_name_the_section_field() {
     let (path, text) = example("dc_motor_pendulum.toml");
     let e = error_of(
