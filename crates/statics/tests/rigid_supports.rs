@@ -260,6 +260,58 @@ fn a_box_on_contact_springs_tips_at_the_same_closed_form() {
     }
 }
 
+/// The same box on wheels of low friction slides before it can tip: a rigid body on a plane
+/// stands on its springs while one wheel still sticks, and the last one lets go where the
+/// friction of all of them, μ Σ N = μ W cos θ, no longer holds the weight's pull W sin θ, so
+/// at tan θ = μ in every heading (the loads' share does not matter). μ = 0.3 is below the
+/// smallest d/h of the box (0.45 / 0.65 = 0.69), so tipping cannot come first. The rover is
+/// then moved along its slide until every wheel has left its place by a radius (the stance's
+/// slide rule) and is reported as unable to stand there.
+#[test]
+fn a_box_on_slippery_wheels_slides_at_atan_mu_in_every_heading() {
+    let (a, b, mu) = (0.6, 0.45, 0.3);
+    let mut rig = rigid_vehicle(
+        120.0,
+        Vector3::new(0.0, 0.0, 0.7),
+        &[
+            ("fl", [a, b]),
+            ("fr", [a, -b]),
+            ("rl", [-a, b]),
+            ("rr", [-a, -b]),
+        ],
+        3.0,
+        0.15,
+    );
+    let springs = ContactSprings {
+        normal_n_per_m: 3.2e5,
+        tangential_n_per_m: 3.2e5,
+        friction_coefficient: mu,
+    };
+    rig.supports = rig
+        .supports
+        .into_iter()
+        .map(|s| s.on_springs(springs))
+        .collect();
+    let h = centre_of_mass(&rig).z;
+    assert!(mu < b / h, "tipping must not come first");
+    for k in HEADINGS_DEG {
+        let psi = heading_rad(k);
+        let got = tipover(&rig.rover(), psi).unwrap();
+        assert!(
+            (got.tipover_rad - mu.atan()).abs() < ANGLE_TOL_RAD,
+            "heading {}°: {} rad, expected atan μ = {} rad",
+            15 * k,
+            got.tipover_rad,
+            mu.atan()
+        );
+        assert!(
+            got.liftoffs.is_empty(),
+            "no wheel lifts: {:?}",
+            got.liftoffs
+        );
+    }
+}
+
 #[test]
 fn supports_with_and_without_springs_are_refused() {
     let mut rig = rigid_vehicle(
