@@ -1,23 +1,12 @@
-//! The `roverdyn` binary end to end: every example runs, outputs have the documented layout,
-//! and bad input or a divergence gives the documented exit code.
+//! The `roverdyn` binary end to end: outputs have the documented layout, and bad input or a
+//! divergence gives the documented exit code. (That every example runs and closes its energy
+//! audit is checked on the determinism test's runs of them: `example_audit/`.)
 
 use std::path::PathBuf;
 use std::process::Output;
 
 mod common;
 use common::{read_csv, repo, roverdyn, stderr, temp_dir};
-
-/// Mechanism scenarios in examples/ (bond-graph files are exercised by the graph tests).
-fn mechanism_examples() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(repo().join("examples"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .filter(|p| std::fs::read_to_string(p).unwrap().contains("[[bodies]]"))
-        .collect();
-    files.sort();
-    files
-}
 
 /// Runs `roverdyn run` on an example into a fresh folder; returns the folder and the CSV.
 fn run_example(file: &str, tag: &str) -> (PathBuf, Vec<String>, Vec<Vec<f64>>) {
@@ -33,80 +22,6 @@ fn run_example(file: &str, tag: &str) -> (PathBuf, Vec<String>, Vec<Vec<f64>>) {
     assert!(o.status.success(), "{file}: {}", stderr(&o));
     let (header, rows) = read_csv(&out.join("timeseries.csv"));
     (out, header, rows)
-}
-
-#[test]
-fn every_example_scenario_runs_and_closes_its_energy_audit() {
-    let examples = mechanism_examples();
-    assert!(
-        examples.len() >= 5,
-        "expected the five mechanism examples, found {examples:?}"
-    );
-    for file in examples {
-        let out = temp_dir(file.file_stem().unwrap().to_str().unwrap());
-        let o = roverdyn(&[
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ]);
-        assert!(o.status.success(), "{}: {}", file.display(), stderr(&o));
-        let summary: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-                .unwrap();
-        for key in [
-            "steps",
-            "simulated_time_s",
-            "wall_time_s",
-            "real_time_factor",
-            "final_energy_residual_j",
-            "max_loop_violation_m",
-        ] {
-            assert!(
-                summary.get(key).is_some(),
-                "{}: summary lacks {key}",
-                file.display()
-            );
-        }
-        assert_eq!(summary["status"], "completed");
-        let (header, rows) = read_csv(&out.join("timeseries.csv"));
-        assert_eq!(header[0], "t");
-        for col in ["energy.kinetic", "energy.potential", "energy.residual"] {
-            assert!(
-                header.iter().any(|h| h == col),
-                "{}: no column {col}",
-                file.display()
-            );
-        }
-        // Conservative examples with at most light damping: the audit residual is integration
-        // error, which for their settings (RK4 at 1 ms or DOPRI5 at rtol ≤ 1e-8) is far below
-        // 1e-4 of the energy they move.
-        let k = header.iter().position(|h| h == "energy.kinetic").unwrap();
-        let scale = rows
-            .iter()
-            .map(|r| r[k].abs() + r[k + 1].abs())
-            .fold(0.0, f64::max);
-        let residual = summary["max_abs_energy_residual_j"].as_f64().unwrap();
-        // The traverse examples are driven and dissipative, not conservative: a rover on
-        // Wong-Reece sand for 20 s at RK4 1 ms, whose energy passes from the drives into the
-        // soil. Their K + V hardly changes, so the fitting scale is the energy the drives
-        // supplied; the audit closes to 0.6 % of it there (it falls about h^2.7: 14.5 J at 1 ms,
-        // 2.3 J at 0.5 ms on the DEM), and 1 % is the bound.
-        let stem = file.file_stem().unwrap().to_string_lossy();
-        let bound = if stem.starts_with("traverse_") {
-            let e = header.iter().position(|h| h == "energy.supplied").unwrap();
-            1e-2 * rows.last().unwrap()[e]
-        } else {
-            1e-4 * scale
-        };
-        assert!(
-            residual < bound,
-            "{}: residual {residual} J vs bound {bound} J (energy scale {scale} J)",
-            file.display()
-        );
-        std::fs::remove_dir_all(out).unwrap();
-    }
 }
 
 #[test]

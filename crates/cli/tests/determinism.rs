@@ -1,8 +1,13 @@
 //! Determinism: every example's `timeseries.csv` has the SHA-256 committed in
 //! `determinism.sha256` beside this file, so a change that moves any number by one bit is seen.
-//! The same runs then check the result numbers the examples' headers state (`header_claims`).
+//! An example is run by the command its header names: `roverdyn traverse` for the traverse
+//! examples (a `run` that also writes `traverse.json`, and ends early only when stuck, which
+//! the hash would show), `roverdyn run` for the others. The same runs then check that each
+//! completed and closed its energy audit (`example_audit`) and the result numbers the
+//! examples' headers state (`header_claims`).
 
 mod common;
+mod example_audit;
 mod header_claims;
 
 use common::repo;
@@ -24,19 +29,32 @@ fn committed_hashes() -> Vec<(String, String)> {
         .collect()
 }
 
+/// The subcommand and its quiet flag for `example`: the one its header tells the reader to run.
+fn command_for(example: &Path) -> [&'static str; 2] {
+    let text = std::fs::read_to_string(example).unwrap();
+    if text.contains("`roverdyn traverse") {
+        ["traverse", "--json"]
+    } else {
+        ["run", "--quiet"]
+    }
+}
+
 fn hash_of_run(example: &Path, out: &Path) -> String {
+    let [command, quiet] = command_for(example);
     let o = Command::new(env!("CARGO_BIN_EXE_roverdyn"))
-        .arg("run")
+        .arg(command)
         .arg(example)
         .arg("--out")
         .arg(out)
-        .arg("--quiet")
+        .arg(quiet)
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{}: {err}", example.display());
     // The examples are written to be stable: no pre-run warning may fire for them.
     assert!(!err.contains("warning"), "{}: {err}", example.display());
+    // What the run printed, for the header claims on its report lines.
+    std::fs::write(out.join("stdout.txt"), &o.stdout).unwrap();
     let bytes = std::fs::read(out.join("timeseries.csv")).unwrap();
     Sha256::digest(&bytes)
         .iter()
@@ -78,6 +96,7 @@ fn every_example_reproduces_its_committed_time_series_hash() {
         moved.join("\n")
     );
     for (_, name) in &committed {
+        example_audit::check(name, &out.join(name));
         header_claims::check(name, &out.join(name));
     }
     std::fs::remove_dir_all(&out).unwrap();

@@ -10,6 +10,9 @@
 //! Tilting gravity by 20° is the same experiment as tilting the ground (as
 //! examples/block_on_tilting_ground.toml does) and keeps the wheels' start on the plane. The
 //! same rover on flat LETE sand drives on at slip 0.13 (the example's own slip).
+//!
+//! The traverse examples' header claims are checked on the determinism test's runs of them
+//! (`header_claims/traverse.rs`), which simulate them anyway.
 
 mod common;
 
@@ -172,98 +175,4 @@ fn traverse_writes_its_path_record_and_figure() {
         assert!(bytes.len() > 1000, "{f}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
-}
-
-/// `traverse.json` of a whole example, as its header runs it.
-fn example_record(name: &str) -> serde_json::Value {
-    let dir = temp_dir(&format!("traverse-example-{name}"));
-    let example = repo().join(format!("examples/{name}.toml"));
-    let (example, out) = (example.display().to_string(), dir.display().to_string());
-    let o = roverdyn(&["traverse", &example, "--out", &out, "--json"]);
-    assert!(o.status.success(), "{name}: {}", stderr(&o));
-    record(&o)
-}
-
-/// `value` printed to `digits` decimals is `shown`: a header's number is asserted to the
-/// precision it is written with (the run is deterministic, so this is exact, not a tolerance
-/// on noise).
-fn shows(value: &serde_json::Value, digits: i32, shown: f64) -> bool {
-    let v = value.as_f64().unwrap_or(f64::NAN);
-    (v - shown).abs() <= 0.5 * 10f64.powi(-digits) + 1e-12
-}
-
-/// What each traverse example's header says a run gives ("What to expect").
-#[test]
-fn the_traverse_examples_give_what_their_headers_say() {
-    struct Claim {
-        name: &'static str,
-        waypoint_times_s: [(f64, i32); 2],
-        distance_m: f64,
-        mean_slip: (f64, i32),
-        supplied_energy_j: f64,
-        energy_per_metre_j_per_m: f64,
-        /// The header's peak load: (wheel, N).
-        peak_load_n: (&'static str, f64),
-    }
-    let claims = [
-        Claim {
-            name: "traverse_dem",
-            waypoint_times_s: [(10.6, 1), (20.25, 2)],
-            distance_m: 3.65,
-            mean_slip: (0.145, 3),
-            supplied_energy_j: 2418.0,
-            energy_per_metre_j_per_m: 662.0,
-            peak_load_n: ("wheel_rl_contact", 721.0),
-        },
-        Claim {
-            name: "traverse_rock_field",
-            waypoint_times_s: [(10.2, 1), (20.0, 1)],
-            distance_m: 3.67,
-            mean_slip: (0.13, 2),
-            supplied_energy_j: 2260.0,
-            energy_per_metre_j_per_m: 615.0,
-            peak_load_n: ("wheel_fl_contact", 909.0),
-        },
-    ];
-    for c in claims {
-        let r = example_record(c.name);
-        assert_eq!(r["outcome"], "reached", "{}: {r}", c.name);
-        assert!(r["stuck"].is_null(), "{}: not stuck", c.name);
-        let waypoints = r["waypoints"].as_array().unwrap();
-        assert_eq!(waypoints.len(), 2, "{}", c.name);
-        for (w, (t, digits)) in waypoints.iter().zip(c.waypoint_times_s) {
-            assert_eq!(w["outcome"], "reached", "{}: {w}", c.name);
-            assert!(shows(&w["time_s"], digits, t), "{}: {w} vs {t}", c.name);
-        }
-        assert!(shows(&r["distance_m"], 2, c.distance_m), "{}: {r}", c.name);
-        let (slip, digits) = c.mean_slip;
-        assert!(shows(&r["mean_slip"], digits, slip), "{}: {r}", c.name);
-        assert!(
-            shows(&r["supplied_energy_j"], 0, c.supplied_energy_j),
-            "{}: {r}",
-            c.name
-        );
-        let per_metre = &r["energy_per_metre_j_per_m"];
-        assert!(
-            shows(per_metre, 0, c.energy_per_metre_j_per_m),
-            "{}: {r}",
-            c.name
-        );
-        let wheels = r["wheels"].as_array().unwrap();
-        let peak = |w: &serde_json::Value| w["peak_load_n"].as_f64().unwrap();
-        let heaviest = wheels
-            .iter()
-            .max_by(|a, b| peak(a).total_cmp(&peak(b)))
-            .unwrap();
-        // The named wheel carries the peak, to the header's 1 N: traverse_dem's two rear wheels
-        // share it (721 N each, from the rover's symmetry, apart by the DEM's asymmetry).
-        let (wheel, load) = c.peak_load_n;
-        let named = wheels.iter().find(|w| w["wheel"] == wheel).unwrap();
-        assert!(shows(&named["peak_load_n"], 0, load), "{}: {named}", c.name);
-        assert!(
-            peak(named) >= peak(heaviest) - 0.5,
-            "{}: {heaviest}",
-            c.name
-        );
-    }
 }

@@ -1,11 +1,12 @@
 //! One run of the stability variant under a slope profile: built with the profile's gravity
-//! schedule for heading ψ, watched by [`TipWatch`], stopped as soon as the rover has tipped.
+//! schedule for heading ψ, watched by [`TipWatch`], which ends it as soon as the rover has
+//! tipped (or, with a history kept, [`crate::watch::HISTORY_FOLLOW_S`] later).
 
 use crate::variant::Rover;
 use crate::watch::{HistoryRow, TipWatch};
 use roverdyn_integrators::IntegratorKind;
 use roverdyn_multibody::GravitySchedule;
-use roverdyn_sim::{Recorder, RunStatus, Simulation};
+use roverdyn_sim::{RunStatus, Simulation};
 
 /// How the runs are stepped and how the slope rises.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -166,14 +167,6 @@ pub struct Trial {
     pub history: Option<Vec<HistoryRow>>,
 }
 
-/// How often the run stops to ask whether the rover has tipped [s] (a tipped rover is not
-/// simulated further than this past the detection).
-const CHECK_INTERVAL_S: f64 = 0.05;
-
-/// How long a run whose history is kept goes on after the rover was seen to tip [s]: long
-/// enough for Type-E's middle wheels to follow its rear ones (seed Fig. 8).
-const HISTORY_FOLLOW_S: f64 = 1.0;
-
 /// Runs `rover` under `profile` towards the downhill azimuth `heading_rad`.
 pub fn run(
     rover: &Rover,
@@ -240,35 +233,20 @@ pub fn run(
     }
 }
 
-/// Steps `sim` in short stretches until it ends or `watch` sees the rover tip.
+/// Runs `sim` to its end or until `watch` ends it, and reads the verdict.
 fn watch_run(sim: &mut Simulation<'_>, watch: &mut TipWatch<'_>, profile: &Profile) -> Verdict {
-    let mut t_stop = 0.0;
-    loop {
-        t_stop += CHECK_INTERVAL_S;
-        let recorders: &mut [&mut dyn Recorder] = &mut [&mut *watch];
-        if let Err(e) = sim.run_until(t_stop, recorders, &mut |_| {}) {
-            return Verdict::Failed(e.to_string());
-        }
-        // A kept history goes on past the detection, so that the lift-off sequence shows.
-        let follow = if watch.history.is_some() {
-            HISTORY_FOLLOW_S
-        } else {
-            0.0
+    let summary = match sim.run(&mut [&mut *watch], &mut |_| {}) {
+        Ok(s) => s,
+        Err(e) => return Verdict::Failed(e.to_string()),
+    };
+    // A tip seen before the run diverged or ended still stands: the run went past it.
+    if let Some(t_s) = watch.tipped_at_s {
+        return Verdict::Tipped {
+            t_s,
+            slope_rad: profile.at(t_s),
         };
-        if let Some(t_s) = watch
-            .tipped_at_s
-            .filter(|t| t_stop >= t + follow || sim.finished())
-        {
-            return Verdict::Tipped {
-                t_s,
-                slope_rad: profile.at(t_s),
-            };
-        }
-        if sim.finished() {
-            break;
-        }
     }
-    match sim.summary().status {
+    match summary.status {
         RunStatus::Completed => Verdict::Stood,
         RunStatus::Diverged { t_s, reason } => {
             Verdict::Failed(format!("diverged at t = {t_s} s: {reason}"))

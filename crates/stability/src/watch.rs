@@ -1,10 +1,11 @@
 //! Watching a run for tip-over: a [`Recorder`] that reads, at every sample, the root body's
 //! rotation relative to the ground and each wheel's normal load, notes when each wheel first
-//! lifts off, and says when the rover has tipped. It can keep the samples for the Fig. 8 plots.
+//! lifts off, and ends the run once the rover has tipped ([`StopRequest::Decided`]). It can
+//! keep the samples for the Fig. 8 plots.
 
 use nalgebra::{Rotation3, Vector3};
 use roverdyn_multibody::BodyId;
-use roverdyn_sim::{OutputError, Recorder, RunInfo, SampleRow, Summary};
+use roverdyn_sim::{OutputError, Recorder, RunInfo, SampleRow, StopRequest, Summary};
 
 /// The chassis rotation relative to the ground past which the rover has tipped [rad], the
 /// statics' threshold (see [`roverdyn_statics::TIP_ROTATION_RAD`] for why it is 45°).
@@ -21,6 +22,11 @@ pub const TIP_ROTATION_RAD: f64 = roverdyn_statics::TIP_ROTATION_RAD;
 /// 71 mm radius, and it stands; the 5 cm of chassis travel this replaced called that tipped).
 /// Tipping is caught by the rotation; this catches a rover that slides without turning.
 pub const SLIDE_RADII: f64 = 1.0;
+
+/// How long a run whose history is kept goes on after the rover was seen to tip [s]: long
+/// enough for Type-E's middle wheels to follow its rear ones (seed Fig. 8). Without a history
+/// the run ends at the step of the detection: nothing after it changes the verdict.
+pub const HISTORY_FOLLOW_S: f64 = 1.0;
 
 /// One kept sample: time, slope, the chassis' pitch and rotation, and each wheel's load.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,6 +55,10 @@ pub struct TipWatch<'a> {
     point_columns: Vec<[usize; 3]>,
     /// The root body's attitude and each wheel's contact point at the first sample.
     start: Option<(Rotation3<f64>, Vec<Vector3<f64>>)>,
+    /// How long the run goes on past the detection before the watcher ends it [s].
+    follow_s: f64,
+    /// The time of the latest sample [s].
+    last_sample_s: f64,
     /// Time at which the rotation passed [`TIP_ROTATION_RAD`] or every wheel's contact point
     /// travelled [`SLIDE_RADII`] of its radius.
     pub tipped_at_s: Option<f64>,
@@ -62,7 +72,8 @@ pub struct TipWatch<'a> {
 
 impl<'a> TipWatch<'a> {
     /// A watcher of `root` and of the contact `wheels` (component names) of radii `radii_m`;
-    /// keeps the samples when `keep_history`.
+    /// keeps the samples when `keep_history`, and then lets the run go on
+    /// [`HISTORY_FOLLOW_S`] past the tip.
     pub fn new(
         root: BodyId,
         wheels: &'a [String],
@@ -78,6 +89,8 @@ impl<'a> TipWatch<'a> {
             load_columns: Vec::new(),
             point_columns: Vec::new(),
             start: None,
+            follow_s: if keep_history { HISTORY_FOLLOW_S } else { 0.0 },
+            last_sample_s: f64::NEG_INFINITY,
             tipped_at_s: None,
             liftoff: vec![None; wheels.len()],
             history: keep_history.then(Vec::new),
@@ -128,6 +141,7 @@ impl Recorder for TipWatch<'_> {
 
     fn record(&mut self, sample: &SampleRow<'_>) -> Result<(), OutputError> {
         let value = |k: usize| sample.values.get(k).copied().unwrap_or(f64::NAN);
+        self.last_sample_s = sample.t;
         let r = sample.ws.body_pose(self.root).rotation;
         let points: Vec<Vector3<f64>> = self
             .point_columns
@@ -163,6 +177,12 @@ impl Recorder for TipWatch<'_> {
 
     fn finish(&mut self, _summary: &Summary) -> Result<(), OutputError> {
         Ok(())
+    }
+
+    fn stop_request(&self) -> Option<StopRequest> {
+        self.tipped_at_s
+            .is_some_and(|t| self.last_sample_s >= t + self.follow_s)
+            .then_some(StopRequest::Decided)
     }
 }
 

@@ -7,8 +7,16 @@
 use crate::common::{column, read_csv};
 use std::path::Path;
 
+mod traverse;
+
 /// Checks the header claims of example `name` run into `run`, if this module lists it.
 pub fn check(name: &str, run: &Path) {
+    match name {
+        "traverse_dem" => return traverse::traverse_dem(run),
+        "traverse_rock_field" => return traverse::traverse_rock_field(run),
+        "rover_navigation" => return rover_navigation(run),
+        _ => {}
+    }
     let (header, rows) = read_csv(&run.join("timeseries.csv"));
     let col = |n: &str| column(&header, &rows, n);
     match name {
@@ -19,6 +27,29 @@ pub fn check(name: &str, run: &Path) {
         "simple_pendulum" => simple_pendulum(&col),
         _ => {}
     }
+}
+
+/// "the last at t = 52.3 s": `roverdyn run` prints the navigation report, every waypoint
+/// reached in order (the locomotion crate's tests check the physics of it).
+fn rover_navigation(run: &Path) {
+    let stdout = std::fs::read_to_string(run.join("stdout.txt")).unwrap();
+    let lines: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.starts_with("locomotion: waypoint"))
+        .collect();
+    assert_eq!(lines.len(), 4, "{stdout}");
+    for (k, line) in lines.iter().enumerate() {
+        assert!(
+            line.starts_with(&format!("locomotion: waypoint {k} reached at t = ")),
+            "{line}"
+        );
+    }
+    let last_s: f64 = lines[3]
+        .trim_start_matches("locomotion: waypoint 3 reached at t = ")
+        .trim_end_matches(" s")
+        .parse()
+        .unwrap_or_else(|e| panic!("{}: {e}", lines[3]));
+    assert!((last_s - 52.3).abs() < 0.05, "{}", lines[3]);
 }
 
 /// H = T + V at every sample.
