@@ -51,7 +51,9 @@ fn articulated_inertias(model: &Model, v: &DVector<f64>, ws: &mut Workspace) {
     }
 }
 
-/// Leaves-to-root pass: project articulated inertias and bias forces through each joint.
+/// Leaves-to-root pass: project articulated inertias and bias forces through each joint into
+/// its parent. A root joint has no parent to receive its projection, so only its joint-space
+/// terms, which the forward pass needs, are formed.
 fn backward_pass(
     model: &Model,
     tau: &DVector<f64>,
@@ -59,19 +61,23 @@ fn backward_pass(
 ) -> Result<(), DynamicsError> {
     for i in (0..model.nbodies()).rev() {
         let joint = &model.joints[i];
-        let ia = ws.articulated[i];
-        let (ia_child, pa_child) = if joint.nv() == 0 || joint.locked {
-            // Rigid joint: p^a = p^A + I^A c.
-            (ia, ws.f_w[i].0 + ia * ws.aba_c[i].0)
+        let parent = joint.parent.map(|p| p.0);
+        let pivot_ok = if joint.nv() == 0 || joint.locked {
+            if let Some(p) = parent {
+                // Rigid joint: p^a = p^A + I^A c.
+                let ia = ws.articulated[i];
+                let pa_child = ws.f_w[i].0 + ia * ws.aba_c[i].0;
+                ws.articulated[p] += ia;
+                ws.f_w[p].0 += pa_child;
+            }
+            true
         } else if joint.nv() == 1 {
-            project_one(i, joint.v_offset, tau, ws).ok_or_else(|| singular(model, i))?
+            project_one(i, joint.v_offset, parent, tau, ws)
         } else {
-            project_many(i, joint.v_offset, joint.nv(), tau, ws)
-                .ok_or_else(|| singular(model, i))?
+            project_many(i, joint.v_offset, joint.nv(), parent, tau, ws)
         };
-        if let Some(p) = joint.parent {
-            ws.articulated[p.0] += ia_child;
-            ws.f_w[p.0].0 += pa_child;
+        if !pivot_ok {
+            return Err(singular(model, i));
         }
     }
     Ok(())
@@ -87,38 +93,46 @@ fn singular(model: &Model, i: usize) -> DynamicsError {
 /// 1e-12 of the articulated inertia's scale means the joint moves no mass.
 const PIVOT_REL_TOL: f64 = 1e-12;
 
-/// One-DoF projection: `U = I^A s`, `D = sᵀ U`, `u = τ − sᵀ p^A`,
-/// `I^a = I^A − U Uᵀ / D`, `p^a = p^A + I^a c + U u / D`.
+/// One-DoF projection: `U = I^A s`, `D = sᵀ U`, `u = τ − sᵀ p^A` for the forward pass, and into
+/// the parent, if any, `I^a = I^A − U Uᵀ / D`, `p^a = p^A + I^a c + U u / D`. False if `D` is
+/// not a usable pivot.
 fn project_one(
     i: usize,
     o: usize,
+    parent: Option<usize>,
     tau: &DVector<f64>,
     ws: &mut Workspace,
-) -> Option<(Matrix6<f64>, Vector6<f64>)> {
+) -> bool {
     let ia = ws.articulated[i];
     let s = ws.s[o].0;
     let u_vec = ia * s;
     let d = s.dot(&u_vec);
     if d.is_nan() || d <= PIVOT_REL_TOL * ia.diagonal().amax() {
-        return None;
+        return false;
     }
     let u = tau[o] - ws.f_w[i].0.dot(&s);
-    let ia_child = ia - u_vec * (u_vec.transpose() / d);
-    let pa_child = ws.f_w[i].0 + ia_child * ws.aba_c[i].0 + u_vec * (u / d);
+    if let Some(p) = parent {
+        let ia_child = ia - u_vec * (u_vec.transpose() / d);
+        let pa_child = ws.f_w[i].0 + ia_child * ws.aba_c[i].0 + u_vec * (u / d);
+        ws.articulated[p] += ia_child;
+        ws.f_w[p].0 += pa_child;
+    }
     ws.aba_u[o] = Wrench(u_vec);
     ws.aba_small[o] = u / d;
     ws.aba_dinv[i][(0, 0)] = 1.0 / d;
-    Some((ia_child, pa_child))
+    true
 }
 
-/// Multi-DoF projection (free joints) with `S` as a 6×n block, `D⁻¹` by Cholesky.
+/// Multi-DoF projection (free joints) with `S` as a 6×n block, `D⁻¹` by Cholesky; into the
+/// parent only if there is one. False if a pivot of `D` is not usable.
 fn project_many(
     i: usize,
     o: usize,
     n: usize,
+    parent: Option<usize>,
     tau: &DVector<f64>,
     ws: &mut Workspace,
-) -> Option<(Matrix6<f64>, Vector6<f64>)> {
+) -> bool {
     let ia = ws.articulated[i];
     let mut s = Matrix6::zeros();
     for k in 0..n {
@@ -135,24 +149,30 @@ fn project_many(
         d[(k, k)] = 1.0;
     }
     let scale = ia.diagonal().amax();
-    let chol = d.cholesky()?;
+    let Some(chol) = d.cholesky() else {
+        return false;
+    };
     if (0..n).any(|k| {
         let pivot = chol.l_dirty()[(k, k)].powi(2);
         pivot.is_nan() || pivot <= PIVOT_REL_TOL * scale
     }) {
-        return None;
+        return false;
     }
     let d_inv = chol.inverse();
-    let u_dinv = u_mat * d_inv;
-    let ia_child = ia - u_dinv * u_mat.transpose();
-    let pa_child = ws.f_w[i].0 + ia_child * ws.aba_c[i].0 + u_dinv * u;
+    if let Some(p) = parent {
+        let u_dinv = u_mat * d_inv;
+        let ia_child = ia - u_dinv * u_mat.transpose();
+        let pa_child = ws.f_w[i].0 + ia_child * ws.aba_c[i].0 + u_dinv * u;
+        ws.articulated[p] += ia_child;
+        ws.f_w[p].0 += pa_child;
+    }
     let dinv_u = d_inv * u;
     for k in 0..n {
         ws.aba_u[o + k] = Wrench(u_mat.column(k).into_owned());
         ws.aba_small[o + k] = dinv_u[k];
     }
     ws.aba_dinv[i] = d_inv;
-    Some((ia_child, pa_child))
+    true
 }
 
 /// Root-to-leaves pass: accelerations `q̈ = D⁻¹ (u − Uᵀ a)`, `a = a_λ + c + S q̈`.
@@ -162,7 +182,14 @@ fn forward_pass(model: &Model, ws: &mut Workspace) {
         let joint = &model.joints[i];
         let (o, n) = (joint.v_offset, joint.nv());
         let mut a = joint.parent.map_or(a_base, |p| ws.a_w[p.0]) + ws.aba_c[i];
-        if n > 0 && !joint.locked {
+        if n == 1 && !joint.locked {
+            // The 6×6 product below with one nonzero entry: D⁻¹₀₀ (U·a), plus the five zero
+            // products it adds (+0.0 keeps the sign of a zero as that sum does).
+            let corr = ws.aba_dinv[i][(0, 0)] * ws.aba_u[o].0.dot(&a.0) + 0.0;
+            let qdd = ws.aba_small[o] - corr;
+            ws.vdot[o] = qdd;
+            a += ws.s[o] * qdd;
+        } else if n > 0 && !joint.locked {
             let d_inv = ws.aba_dinv[i];
             let mut ua = Vector6::zeros();
             for k in 0..n {

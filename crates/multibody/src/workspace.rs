@@ -139,6 +139,17 @@ impl Workspace {
         }
     }
 
+    /// Copies the kinematics `other` holds (poses, motion subspaces and world inertias of
+    /// [`crate::forward_kinematics`], twists of [`crate::forward_velocities`]) into this
+    /// workspace; `other` must be a workspace of the same model. Cheaper than recomputing them
+    /// when another workspace already holds those of the state wanted.
+    pub fn copy_kinematics_from(&mut self, other: &Workspace) {
+        self.x_wb.copy_from_slice(&other.x_wb);
+        self.s.copy_from_slice(&other.s);
+        self.inertia_w.copy_from_slice(&other.inertia_w);
+        self.v_w.copy_from_slice(&other.v_w);
+    }
+
     /// Gravity in the world at the time last set [m/s²].
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity

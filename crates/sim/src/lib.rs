@@ -9,6 +9,7 @@
 //! [`simulate_assembly`] is the whole run with the samples kept in memory.
 
 pub mod columns;
+mod kinematics_key;
 pub mod output;
 pub mod recorder;
 pub mod rover_report;

@@ -561,7 +561,8 @@ impl<'m> Simulation<'m> {
     }
 
     /// The kinematics of the current state into the post-step workspace, once per step: the
-    /// after-step and record stages read them.
+    /// after-step and record stages read them, and the next step's first rate evaluation, at
+    /// this same state, adopts them.
     fn post_kinematics(&mut self) {
         let start = self.timer.start();
         let model = self.sys.model();
@@ -569,6 +570,8 @@ impl<'m> Simulation<'m> {
         self.post.ws.set_time(model, self.state.t);
         mb::forward_kinematics(model, &self.state.q, &mut self.post.ws);
         mb::forward_velocities(model, &self.post.v, &mut self.post.ws);
+        self.sys
+            .adopt_kinematics(&self.state.q, &self.post.v, &self.post.ws);
         self.timer.stop(Stage::Kinematics, start);
     }
 

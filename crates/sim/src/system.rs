@@ -6,6 +6,7 @@
 //! fixed within a step ([`Stepping`] lends them to the integrator); only the after-step stage
 //! changes those.
 
+use crate::kinematics_key::KinematicsKey;
 use crate::state::{Audit, StateLayout};
 use crate::timings::{Stage, StageTimer};
 use nalgebra::DVector;
@@ -38,6 +39,8 @@ pub struct AssembledSystem<'m> {
     signals: SignalPlan,
     /// Scratch of the rate evaluations; it keeps the loop solver's pivot order between calls.
     ws: Workspace,
+    /// The state whose kinematics `ws` holds (component stage), if known.
+    kinematics_of: KinematicsKey,
     efforts: PortEfforts,
     /// Joint rates copied out of `x`, so that `rates` does not allocate.
     v: DVector<f64>,
@@ -64,6 +67,7 @@ impl<'m> AssembledSystem<'m> {
             layout,
             signals,
             ws: Workspace::new(model),
+            kinematics_of: KinematicsKey::new(model.nq(), model.nv()),
             efforts: PortEfforts::new(model.nv()),
             v: DVector::zeros(model.nv()),
             error: None,
@@ -106,6 +110,23 @@ impl<'m> AssembledSystem<'m> {
     /// Replaces the rate-evaluation workspace (restoring a snapshot).
     pub(crate) fn set_workspace(&mut self, ws: Workspace) {
         self.ws = ws;
+        self.kinematics_of.forget();
+    }
+
+    /// Hands the rate evaluations the kinematics of `(q, v)`, computed in `from` (the post-step
+    /// workspace): the next evaluation at exactly that state copies nothing more and skips its
+    /// kinematics stage. A bare mechanism's dynamics run their own kinematics, so it takes none.
+    pub(crate) fn adopt_kinematics(
+        &mut self,
+        q: &DVector<f64>,
+        v: &DVector<f64>,
+        from: &Workspace,
+    ) {
+        if self.components.is_empty() {
+            return;
+        }
+        self.ws.copy_kinematics_from(from);
+        self.kinematics_of.set(q, v);
     }
 
     /// The initial Euclidean state for joint rates `v0`: components' initial states, zero audit.
@@ -174,10 +195,13 @@ impl<'m> AssembledSystem<'m> {
         let (supplied, dissipated) = if self.components.is_empty() {
             (0.0, 0.0)
         } else {
-            let start = self.timer.start();
-            mb::forward_kinematics(self.model, q, &mut self.ws);
-            mb::forward_velocities(self.model, &self.v, &mut self.ws);
-            self.timer.stop(Stage::Kinematics, start);
+            if !self.kinematics_of.matches(q, &self.v) {
+                let start = self.timer.start();
+                mb::forward_kinematics(self.model, q, &mut self.ws);
+                mb::forward_velocities(self.model, &self.v, &mut self.ws);
+                self.kinematics_of.set(q, &self.v);
+                self.timer.stop(Stage::Kinematics, start);
+            }
             self.component_stage(t, q, x, frozen, dx)
         };
         let start = self.timer.start();
@@ -425,5 +449,70 @@ impl ManifoldOde for Stepping<'_, '_> {
         self.sys.v.copy_from(&x.rows(0, self.sys.model.nv()));
         mb::config_rate(self.sys.model, q, &self.sys.v, dq);
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use roverdyn_scenario::{Scenario, load};
+    use std::path::Path;
+
+    fn peer_rover() -> Scenario {
+        let file =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/peer/type_e_like_flat.toml");
+        load(file).unwrap()
+    }
+
+    /// The rates of `sys` at `(q, x)`, with its own initial discrete and terrain states.
+    fn rates(sys: &mut AssembledSystem<'_>, q: &DVector<f64>, x: &DVector<f64>) -> Vec<u64> {
+        let (discrete, terrain) = (sys.initial_discrete(), sys.initial_terrain().unwrap());
+        let (mut dq, mut dx) = (DVector::zeros(sys.model.nv()), DVector::zeros(x.len()));
+        let mut stepping = Stepping {
+            sys,
+            discrete: &discrete,
+            terrain: &terrain,
+        };
+        stepping.rates(0.0, q, x, &mut dq, &mut dx);
+        dq.iter().chain(dx.iter()).map(|r| r.to_bits()).collect()
+    }
+
+    #[test]
+    fn adopted_kinematics_give_the_recomputed_rates_and_are_dropped_for_another_state() {
+        let s = peer_rover();
+        let (q1, v1) = (&s.initial_state.q, &s.initial_state.v);
+        let mut fresh = AssembledSystem::new(&s.model, s.components().unwrap()).unwrap();
+        let mut adopting = AssembledSystem::new(&s.model, s.components().unwrap()).unwrap();
+        let x1 = fresh.initial_x(v1);
+        // Another state: every coordinate and rate moved, the chassis's quaternion left unit.
+        let mut q2 = q1.clone();
+        for j in s.model.joints() {
+            let moved = match j.kind {
+                JointKind::Free => 0..3,
+                JointKind::Fixed => continue,
+                _ => 0..1,
+            };
+            for k in moved {
+                q2[j.q_offset + k] += 0.02;
+            }
+        }
+        let x2 = x1.map(|e| e + 0.01);
+        let mut post = Workspace::new(&s.model);
+        mb::forward_kinematics(&s.model, q1, &mut post);
+        mb::forward_velocities(&s.model, v1, &mut post);
+
+        adopting.adopt_kinematics(q1, v1, &post);
+        assert_eq!(rates(&mut adopting, q1, &x1), rates(&mut fresh, q1, &x1));
+        // Kinematics of (q1, v1) handed over, rates asked at another state: a cache that
+        // kept them would give the rates of (q1, v1)'s poses, which differ.
+        adopting.adopt_kinematics(q1, v1, &post);
+        let want = rates(&mut fresh, &q2, &x2);
+        assert_ne!(want, rates(&mut fresh, q1, &x1), "the states must differ");
+        assert_eq!(rates(&mut adopting, &q2, &x2), want, "q and v changed");
+        // Only the rates changed: the key covers v as well as q.
+        mb::forward_kinematics(&s.model, &q2, &mut post);
+        mb::forward_velocities(&s.model, v1, &mut post);
+        adopting.adopt_kinematics(&q2, v1, &post);
+        assert_eq!(rates(&mut adopting, &q2, &x2), want, "v changed");
     }
 }
