@@ -305,9 +305,18 @@ impl Component for Locomotion {
             let s = self.servo(k, &self.setpoints(k, &c), g, view);
             efforts.tau[j.drive_dof] += s.drive;
             supplied_w += s.drive * view.v[j.drive_dof];
+            // The implicit integrator's joint dampers: the servos' slopes −∂τ/∂q̇ (kv, kd)
+            // until they saturate (the setpoints do not depend on the joint rates).
+            let requested = efforts.dampers_requested();
+            if requested && s.drive.abs() < g.drive_limit {
+                efforts.joint_dampers[j.drive_dof] += g.drive_gain;
+            }
             if let Some(st) = &j.steer {
                 efforts.tau[st.dof] += s.steer;
                 supplied_w += s.steer * view.v[st.dof];
+                if requested && s.steer.abs() < g.steer_limit {
+                    efforts.joint_dampers[st.dof] += g.steer_kd;
+                }
             }
         }
         ComponentPower {
