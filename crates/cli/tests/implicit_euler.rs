@@ -3,7 +3,10 @@
 //! - the MuJoCo peer's rover (`examples/peer/type_e_like_flat.toml`) settling onto flat ground
 //!   and starting to drive, at 5 ms, where semi-implicit Euler diverges at 2 ms;
 //! - the built-in Type-E rover parked on LETE sand (Wong–Reece wheels, DC drives), at 1 ms,
-//!   where semi-implicit Euler diverges.
+//!   where semi-implicit Euler diverges;
+//! - the same rover driving off, at 1 ms, with its Wong–Reece rolling forces' slopes given to
+//!   the integrator (`contact::contact_damper`), against RK4 at the default 0.4 ms;
+//! - the peer's rover with Wong–Reece wheels on LETE sand at 5 ms, against RK4 at 0.2 ms.
 
 use std::path::{Path, PathBuf};
 
@@ -160,6 +163,83 @@ fn a_parked_wong_reece_rover_at_one_millisecond_stays_where_the_converged_run_st
     // Stays put: within 1 mm (0.7 % of the wheel radius) of where the converged run settles.
     assert!(drift.abs() < 1e-3, "{drift} m");
     for d in [dir, reference] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn a_driving_wong_reece_rover_at_one_millisecond_keeps_the_distance_and_loads_of_rk4() {
+    // Type-E's settling and drive-off (0.5 s still, the ramp to 0.285 m/s over 1 s): 3 s.
+    let short = ["simulation.duration_s=3.0"];
+    let column = "wheel_{w}.terrain.normal_force_n";
+    // RK4 at the scenario's 0.4 ms has converged (type_e.toml's header: halving it moves the
+    // distance by < 1e-4 and the peaks by < 0.6 %).
+    let (reference, ok) = run_with("builtin:type-e", "drive-ref", "rk4", 4e-4, &short);
+    assert!(ok);
+    let (dir, ok) = run_with(
+        "builtin:type-e",
+        "drive-imp",
+        "implicit-euler",
+        1e-3,
+        &short,
+    );
+    assert!(ok, "implicit Euler at 1 ms should complete");
+    let (mean_gap, peak_gap) =
+        load_gaps(&wheel_loads(&reference, column), &wheel_loads(&dir, column));
+    let distance = |d: &Path| summary(d)["rover"]["distance_m"].as_f64().unwrap();
+    let (d_ref, d_imp) = (distance(&reference), distance(&dir));
+    let residual = summary(&dir)["final_energy_residual_j"].as_f64().unwrap();
+    println!(
+        "driving at 1 ms: distance {d_imp:.4} m vs {d_ref:.4} m, mean loads within \
+         {mean_gap:.2e}, peaks within {peak_gap:.2e}, residual {residual:.3e} J"
+    );
+    // Measured when this was written: distance +0.05 %, means 0.25 %, peaks 1.0 %, residual
+    // 0.15 J. With the rolling forces explicit (only the normal damper implicit) the same run
+    // was 2.9 % short, its peaks 29 % high and its residual 18 J: the bounds sit between.
+    assert!((d_imp / d_ref - 1.0).abs() < 0.005, "{d_imp} vs {d_ref} m");
+    assert!(mean_gap < 0.01, "mean loads off by {mean_gap}");
+    assert!(peak_gap < 0.05, "peak loads off by {peak_gap}");
+    assert!(residual.abs() < 1.0, "residual {residual} J");
+    for d in [dir, reference] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn the_peer_rover_on_wong_reece_wheels_at_five_milliseconds_keeps_the_loads_of_rk4() {
+    // The peer's rover with its rigid wheels made Wong–Reece wheels on LETE sand (Type-E's
+    // soil; the template's normal damper 3000 N·s/m stays): settling and the drive's start.
+    let text = std::fs::read_to_string(peer()).unwrap().replacen(
+        "model = \"rigid\"\nfriction_coefficient = 0.8\n",
+        "model = \"wong-reece\"\nsoil = \"lete-sand\"\n",
+        1,
+    );
+    assert!(text.contains("lete-sand"));
+    let dir = out_dir("peer-wr-scenario");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("peer_wong_reece.toml");
+    std::fs::write(&file, text).unwrap();
+    let file = file.to_string_lossy().into_owned();
+    let short = ["simulation.duration_s=3.0"];
+    let column = "wheel_{w}_contact.terrain.normal_force_n";
+    // RK4 at 0.2 ms: its 10 s run's energy residual is 4e-7 J (measured when this was written).
+    let (reference, ok) = run_with(&file, "peer-wr-ref", "rk4", 2e-4, &short);
+    assert!(ok);
+    let (imp, ok) = run_with(&file, "peer-wr-imp", "implicit-euler", 5e-3, &short);
+    assert!(ok, "implicit Euler at 5 ms should complete");
+    let (mean_gap, peak_gap) =
+        load_gaps(&wheel_loads(&reference, column), &wheel_loads(&imp, column));
+    let residual = summary(&imp)["final_energy_residual_j"].as_f64().unwrap();
+    println!(
+        "peer on Wong–Reece wheels at 5 ms: mean loads within {mean_gap:.2e}, peaks within \
+         {peak_gap:.2e}, residual {residual:.3e} J"
+    );
+    // Issue 10's criterion, the wheel loads within 1 % (measured over these 3 s: means
+    // 0.13 %, peaks 3.8 %; over 10 s 0.04 % and 3.8 %). With the rolling forces explicit the run diverged at 0.9 s (and at 1 ms
+    // at 6 s): the audit's runaway check fails it.
+    assert!(mean_gap < 0.01, "mean loads off by {mean_gap}");
+    assert!(peak_gap < 0.1, "peak loads off by {peak_gap}");
+    for d in [imp, reference, dir] {
         std::fs::remove_dir_all(d).unwrap();
     }
 }

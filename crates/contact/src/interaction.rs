@@ -16,8 +16,13 @@ use roverdyn_terramechanics::models::hybrid::HybridModel;
 use roverdyn_terramechanics::models::rigid::RigidModel;
 use roverdyn_terramechanics::models::tangential_spring::{self as spring, Coupling, KelvinVoigt};
 use roverdyn_terramechanics::models::wong_reece_model::WongReeceModel;
-use roverdyn_terramechanics::models::{ContactInput, ContactOutput, WheelModel, WheelState};
+use roverdyn_terramechanics::models::{
+    ContactInput, ContactOutput, VelocityChange, WheelModel, WheelState,
+};
 use roverdyn_terramechanics::{Soil, TerraError};
+
+use crate::contact_damper::psd_part;
+use nalgebra::{Matrix4, Vector4};
 
 /// How the shear capacity of the tangential springs follows from the normal force.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,9 +131,8 @@ impl InteractionModel {
         }
     }
 
-    /// The slopes of a law without springs: wong-reece's normal damper while the normal force
-    /// pushes. Its rolling forces' slopes in the slip velocity (the rest blend's) are not
-    /// given, so those forces stay explicit.
+    /// The diagonal slopes of a law without springs: wong-reece's normal damper while the
+    /// normal force pushes (its rolling forces' slopes come from [`Self::damper`]).
     fn law_damping(&self, output: &ContactOutput) -> [f64; 3] {
         match &self.model {
             WheelModel::WongReece(m) if output.force_n[2] > 0.0 => {
@@ -136,6 +140,41 @@ impl InteractionModel {
             }
             _ => [0.0; 3],
         }
+    }
+
+    /// The pair's damper `K = −∂y/∂w` (see [`crate::contact_damper`]) at `input`, where the
+    /// evaluation with soil `state` gave `out`: the output `y = (f_x, f_y, f_z, M)` in the
+    /// velocities it is conjugate to, `w = (v_x, v_y, v_z, ω)`, positive semi-definite. The
+    /// springs' Kelvin-Voigt dampers act on the point's velocity alone: `diag(d, 0)`.
+    /// Wong-Reece's rolling forces depend on the axle's speed `V` and the rim's `rω`
+    /// separately, through the slip and the rest blend: a change of `v_x` at a fixed spin moves
+    /// `V` as much, and a change of `ω` at a fixed point velocity moves `V` by `lever_m`
+    /// ([`crate::contact_damper::spin_lever_m`]). Three more evaluations of the law: ask only
+    /// for the implicit integrator.
+    pub fn damper(
+        &self,
+        input: &ContactInput,
+        state: &WheelState,
+        out: &InteractionOutput,
+        lever_m: f64,
+    ) -> Matrix4<f64> {
+        let d = out.damping_c_n_s_per_m;
+        let diagonal = Matrix4::from_diagonal(&Vector4::new(d[0], d[1], d[2], 0.0));
+        let WheelModel::WongReece(m) = &self.model else {
+            return diagonal;
+        };
+        let directions = [
+            VelocityChange::point_x(),
+            VelocityChange::point_y(),
+            VelocityChange::spin(lever_m),
+        ];
+        let mut k = diagonal;
+        for (col, change) in [0, 1, 3].into_iter().zip(&directions) {
+            let slope = m.force_slope(input, state, &out.output, change);
+            k.set_column(col, &(-Vector4::from(slope)));
+        }
+        // The normal damper's own column (v_z moves only the rate term): k[(2, 2)] = d_n.
+        psd_part(&k)
     }
 
     fn capacity_n(&self, s: &Springs, normal_force_n: f64, input: &ContactInput) -> f64 {

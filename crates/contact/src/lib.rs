@@ -11,6 +11,8 @@
 //! - [`contact_frame`]: the 0-junction and the MTF (contact frame, relative twist, slip).
 //! - [`environment`]: the section's terrain and obstacles, built once and shared by its wheels.
 //! - [`interaction`]: the switched interaction model with its spring states and energy.
+//! - [`contact_damper`]: a contact's slopes in the velocities its force and axle moment work
+//!   on, clamped positive semi-definite, as the wheel body's damper (implicit integrator).
 //! - [`wheel_contact`]: [`WheelContact`], the component (terrain + any number of obstacles;
 //!   wrenches add at the wheel port).
 //! - [`body_contact`]: [`BodyContact`], any other body's contact spheres against the same
@@ -26,6 +28,7 @@
 pub mod body_contact;
 pub mod body_spec;
 mod checks;
+pub mod contact_damper;
 pub mod contact_frame;
 pub mod environment;
 mod error;

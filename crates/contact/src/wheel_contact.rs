@@ -33,12 +33,13 @@
 //! rates, so the assembly audit checks that the geometry, the kinematics and the integration
 //! agree.
 
+use crate::contact_damper;
 use crate::contact_frame::{ContactKinematics, contact_kinematics};
 use crate::error::ContactError;
 use crate::interaction::{InteractionModel, InteractionOutput};
 use crate::sampling::{Reading, push_signals_or_nan, sample_readings, stored_energy_or_nan};
 use crate::tracked_coords::{self, COORD_STATES};
-use nalgebra::{DVector, Matrix3, Vector3};
+use nalgebra::{DVector, Vector3};
 use roverdyn_geometry::contact::{
     ContactCoords, ContactSolution, InitialContactOptions, ProjectionOptions, TrackingMethod,
     contact_rate, initial_contact, project, sphere_contact,
@@ -584,9 +585,7 @@ impl WheelContact {
             kinematics: kin,
             input,
         } = located;
-        let y = p.state_offset.map_or([0.0; 2], |o| {
-            [states.continuous[o], states.continuous[o + 1]]
-        });
+        let y = spring_extensions(p, states);
         let memory = match (&p.memory, &states.terrain.ruts) {
             (Some(u), Some(map)) if kin.penetration_m > 0.0 => SoilMemory {
                 max_sinkage_m: map.read(u.user, &self.patch_ahead(&kin)),
@@ -682,13 +681,35 @@ impl WheelContact {
     }
 }
 
-/// The damper of a pair in contact at its contact point: the interaction's slopes along C's
-/// axes, `d_W = R_WC diag(d) R_WCᵀ`, on the velocity of the wheel's point at C.
-fn contact_damper(body: BodyId, r: &PairReading) -> BodyDamper {
-    let rot = r.kinematics.x_wc.rotation.matrix();
-    let d = Vector3::from(r.interaction.damping_c_n_s_per_m);
-    let d_w = rot * Matrix3::from_diagonal(&d) * rot.transpose();
-    BodyDamper::at_point(body, &r.kinematics.x_wc.translation, &d_w)
+/// The damper of a pair in contact, on the wheel `body` centred at `centre_w`: the
+/// interaction's slopes in the velocity of the wheel's point at C and its spin
+/// ([`InteractionModel::damper`]), as a body damper.
+fn contact_damper(
+    body: BodyId,
+    p: &Pair,
+    r: &PairReading,
+    y: [f64; 2],
+    centre_w: &Vector3<f64>,
+) -> BodyDamper {
+    let kin = &r.kinematics;
+    let state = WheelState {
+        spring_extension_m: y,
+        memory: SoilMemory {
+            max_sinkage_m: r.rut_depth_m,
+        },
+    };
+    let lever = contact_damper::spin_lever_m(&kin.x_wc, &kin.axle_w, centre_w);
+    let k = p
+        .interaction
+        .damper(&r.input, &state, &r.interaction, lever);
+    contact_damper::body_damper(body, &kin.x_wc, &kin.axle_w, &k)
+}
+
+/// A pair's spring extensions from the state ([0, 0] for a law without springs).
+fn spring_extensions(p: &Pair, states: ComponentStates<'_>) -> [f64; 2] {
+    p.state_offset.map_or([0.0; 2], |o| {
+        [states.continuous[o], states.continuous[o + 1]]
+    })
 }
 
 /// The line across a rim of width `width_m` under the contact point, where the accepted
@@ -743,7 +764,9 @@ impl WheelContact {
                 match self.read_pair(p, &x_ws, &v_wb_w, states) {
                     Ok(r) => {
                         if r.in_contact && efforts.dampers_requested() {
-                            efforts.dampers.push(contact_damper(self.port.body, &r));
+                            let y = spring_extensions(p, states);
+                            let d = contact_damper(self.port.body, p, &r, y, &x_ws.translation);
+                            efforts.dampers.push(d);
                         }
                         readings.push(r);
                         (r.wrench_w, r.interaction)

@@ -25,6 +25,66 @@ pub struct ContactInput {
     pub width_m: f64,
 }
 
+/// A change of the velocities a [`ContactInput`] carries, per unit of some velocity
+/// coordinate: the direction of a force slope (see
+/// [`WongReeceModel::force_slope`](super::wong_reece_model::WongReeceModel::force_slope)).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VelocityChange {
+    /// Of the contact point's slip velocity, x and y [m/s per unit].
+    pub slip_m_per_s: [f64; 2],
+    /// Of the spin rate [rad/s per unit].
+    pub spin_rad_per_s: f64,
+    /// Of the axle's forward speed [m/s per unit].
+    pub forward_m_per_s: f64,
+}
+
+impl VelocityChange {
+    /// The wheel's point at the contact moving along x at a fixed spin: the axle moves with it.
+    pub fn point_x() -> Self {
+        Self {
+            slip_m_per_s: [1.0, 0.0],
+            forward_m_per_s: 1.0,
+            ..Self::default()
+        }
+    }
+
+    /// The wheel's point at the contact moving along y (the model reads no other lateral speed).
+    pub fn point_y() -> Self {
+        Self {
+            slip_m_per_s: [0.0, 1.0],
+            ..Self::default()
+        }
+    }
+
+    /// The spin at a fixed velocity of the point at the contact: the axle's forward speed moves
+    /// by `lever_m` per rad/s (the distance from the contact point up to the axle, for a wheel
+    /// upright on its contact normal).
+    pub fn spin(lever_m: f64) -> Self {
+        Self {
+            spin_rad_per_s: 1.0,
+            forward_m_per_s: lever_m,
+            ..Self::default()
+        }
+    }
+}
+
+impl ContactInput {
+    /// The input with its velocities moved by `step` along `change` (the penetration, its
+    /// rate and the wheel's size unchanged).
+    pub fn moved(&self, change: &VelocityChange, step: f64) -> ContactInput {
+        let s = self.slip_velocity_m_per_s;
+        ContactInput {
+            slip_velocity_m_per_s: [
+                s[0] + step * change.slip_m_per_s[0],
+                s[1] + step * change.slip_m_per_s[1],
+            ],
+            spin_rate_rad_per_s: self.spin_rate_rad_per_s + step * change.spin_rad_per_s,
+            forward_speed_m_per_s: self.forward_speed_m_per_s + step * change.forward_m_per_s,
+            ..*self
+        }
+    }
+}
+
 /// What a wheel model returns.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactOutput {

@@ -12,7 +12,7 @@ pub mod rigid;
 pub mod tangential_spring;
 pub mod wong_reece_model;
 
-pub use contact::{ContactInput, ContactOutput, WheelState};
+pub use contact::{ContactInput, ContactOutput, VelocityChange, WheelState};
 
 /// The per-wheel model, built from the contact crate's `WheelModelSpec`.
 #[derive(Debug, Clone, PartialEq)]

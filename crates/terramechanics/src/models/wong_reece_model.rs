@@ -4,11 +4,17 @@
 //! motion settles the vertical balance), the slip and slip angle come from the wheel's spin and
 //! the axle velocity, and the soil memory in the state gives multi-pass behaviour.
 
-use super::contact::{ContactInput, ContactOutput, WheelState};
+use super::contact::{ContactInput, ContactOutput, VelocityChange, WheelState};
 use crate::error::{TerraError, non_negative, positive};
 use crate::slip::slip_ratio;
 use crate::soil::Soil;
 use crate::wong_reece::{MAX_SLIP_ANGLE_RAD, Operating, WongReece};
+
+/// The forward-difference step of [`WongReeceModel::force_slope`], relative to the wheel's
+/// speed: far above the forces' round-off (a few 1e-16 of them, so the slope is known to
+/// ~1e-9 of the force per speed) and far below the speed over which the slip or the rest
+/// blend change.
+const SLOPE_STEP: f64 = 1e-6;
 
 /// The Wong-Reece wheel model for the dynamic simulation.
 #[derive(Debug, Clone, PartialEq)]
@@ -135,6 +141,51 @@ impl WongReeceModel {
             sinkage_m: z,
             slip: f.slip,
         }
+    }
+
+    /// The slope `∂(fx, fy, fz, M)/∂s` of the force (contact frame) and the axle moment along
+    /// the velocity change `change` per unit of `s` [N and N·m per unit], at `input` where the
+    /// model gave `at`. The law is a quadrature with clamps and branch switches, smooth only
+    /// piecewise, so the slope is a forward difference of [`Self::evaluate`] itself, one
+    /// evaluation per direction. It steps away from rest (in the sense of the wheel's own
+    /// velocity along `change`), so that it never straddles `v_y = 0`, where a soil with a
+    /// density switches side bulldozing on (`crate::wong_reece`) and the force jumps.
+    pub fn force_slope(
+        &self,
+        input: &ContactInput,
+        state: &WheelState,
+        at: &ContactOutput,
+        change: &VelocityChange,
+    ) -> [f64; 4] {
+        let r = self.model.wheel().radius_m;
+        let (v, u) = (input.forward_speed_m_per_s, input.spin_rate_rad_per_s * r);
+        let [sx, sy] = input.slip_velocity_m_per_s;
+        let along = change.forward_m_per_s * v
+            + change.slip_m_per_s[0] * sx
+            + change.slip_m_per_s[1] * sy
+            + change.spin_rad_per_s * r * u;
+        let per_unit = change.forward_m_per_s.abs()
+            + change.slip_m_per_s[0].abs()
+            + change.slip_m_per_s[1].abs()
+            + change.spin_rad_per_s.abs() * r;
+        if per_unit == 0.0 {
+            return [0.0; 4];
+        }
+        let speed = v
+            .abs()
+            .max(u.abs())
+            .max(sy.abs())
+            .max(self.rest_speed_m_per_s);
+        let away_from_rest = if along < 0.0 { -1.0 } else { 1.0 };
+        let step = away_from_rest * SLOPE_STEP * speed / per_unit;
+        let moved = self.evaluate(&input.moved(change, step), state);
+        let d = |a: f64, b: f64| (b - a) / step;
+        [
+            d(at.force_n[0], moved.force_n[0]),
+            d(at.force_n[1], moved.force_n[1]),
+            d(at.force_n[2], moved.force_n[2]),
+            d(at.axle_moment_nm, moved.axle_moment_nm),
+        ]
     }
 }
 
