@@ -113,15 +113,18 @@ fn several_heights_give_one_array_each_and_follow_atan_a_over_h() {
         let sim = row[0].as_f64().unwrap();
         let want = (0.5_f64 / h).atan().to_degrees();
         assert!((sim - want).abs() < 0.3, "h = {h}: {sim} against {want}");
-        // The statics on the same rover is the closed form itself, with the point supports at
-        // the wheels' lowest points, which the variant seats 1 mm (the static deflection,
-        // `variant::STATIC_DEFLECTION_M`) into the plane: the lever is h + 1 mm. To the
-        // prediction's 1e-4 rad resolution.
+        // The statics follows the same rover on the same springs: the closed form less the
+        // tilt its springs give it at the tip, where the downhill pair carries the whole
+        // weight and sinks 2 mm (1 mm under a quarter, `variant::STATIC_DEFLECTION_M`) and the
+        // uphill pair is unloaded, over the 2a = 1 m wheelbase: atan(2 mm / 1 m) = 0.115°.
+        // Tolerance 0.05°: the prediction's 0.01° step, and its contact points rolling round
+        // the spheres' 0.1 m rims as the box tilts by that 0.115° (0.2 mm over the 0.5 m
+        // lever: 0.02°).
         let analytic = json["analytic_tipover_deg"][k][0].as_f64().unwrap();
-        let lowered = (0.5_f64 / (h + 1e-3)).atan().to_degrees();
+        let tilted = want - (2e-3_f64 / 1.0).atan().to_degrees();
         assert!(
-            (analytic - lowered).abs() < 0.01,
-            "h = {h}: {analytic} predicted against {lowered}"
+            (analytic - tilted).abs() < 0.05,
+            "h = {h}: {analytic} predicted against {tilted}"
         );
     }
     let below = json["margin"]["below"].as_array().unwrap();

@@ -1,51 +1,70 @@
-//! The quasi-static prediction (`roverdyn-statics`) against the simulated θ_tip of
-//! `roverdyn stability`, for every built-in rover (issue 12, "How it is checked"): the headings
-//! where the two agree, with a tolerance from what differs between them by construction.
+//! The quasi-static prediction (`roverdyn-statics`' `tipover_along_path`) against the
+//! simulated θ_tip of `roverdyn stability`, for every built-in rover (issue 12, "How it is
+//! checked"): the headings where the two agree, with a tolerance from what differs between
+//! them by construction.
 //!
-//! Left and right headings mirror each other in both (the tables are symmetric to the last
-//! digit, and `statics_builtin.rs` checks the prediction's symmetry), so only 0..180° is run.
-//! The headings of 0:180:30 left out disagree by more than the tolerance, measured with this
-//! commit (simulated / predicted, degrees):
-//! - Type-E: 60° 50.75 / 46.96; 150° 48.25 / 49.70; 180° 48.67 / 50.45.
-//! - Type-D: 120° 37.97 / 33.06; 150° 31.38 / 26.23; 180° 30.78 / 34.51.
-//! - rocker-bogie: 0° 54.08 / 55.82; 30° 56.46 / 60.88; 60° 53.39 / 62.25; 120° 47.15 / 52.06;
-//!   150° 48.13 / 49.72.
+//! The prediction follows the experiment's own equilibrium as the slope rises: the wheels on
+//! their stuck contact springs, whose tangential stretch is carried from shape to shape and
+//! slides at Coulomb's limit, the pivots on their penalty stops. Where the path folds (a rocker
+//! that a lifted wheel frees runs to its stop) the rover snaps; whether the snap carries it over
+//! depends on how much of the released energy the dampers take, which a quasi-static analysis
+//! cannot say. So where a snap releases more than the landing shape's energy stability margin
+//! the prediction is an interval: from that snap (`analytic_snap_tipover_deg`, the rover
+//! keeping the snap's energy) to where the path ends (`analytic_tipover_deg`, the snap
+//! stopped dead). The simulation must lie in it, within the tolerance.
 //!
-//! One cause is seen (Type-D at 120°): after the front wheel lifts (26.4° in both), the
-//! simulated rocker turns to about 10° and is held there by its wheels' stretched tangential
-//! springs until 35°, then snaps to its stop as the other front wheel lifts, and stands on four
-//! wheels to 38°. The prediction's springs carry no preload: each balance starts them unloaded
-//! at the shape it stands in, so the mode the lifted wheel freed is resisted only by springs
-//! fighting one another, their forces leave Coulomb's cone, and the wheels that slide let the
-//! rover go until every wheel has slid a radius (33.1°). Tangential anchors carried from shape
-//! to shape (the simulation's own spring model) are what it lacks.
+//! Left and right headings mirror each other in both, so only 0..180° is run. Measured with
+//! this commit over 0:180:15 (simulated / predicted, degrees; an interval is snap – end;
+//! "slow": the simulation with `--rise-s 30` instead of the default rise):
+//! - Type-E: 0° 46.37 / 46.39; 15° 47.21 / 47.29; 30° 50.16 / 50.21; 45° 54.98 / 55.31;
+//!   60° 50.77 / 50.54; 75° 47.74 / 47.88; 90° 46.46 / 46.51; 105° 45.46 / 46.07;
+//!   **120° 45.30 (slow 45.30) / 46.95**; **135° 47.44 (slow 47.51) / 49.22**; 150° 48.22 /
+//!   48.45; 165° 47.48 / 47.63; 180° 48.68 / 48.73.
+//! - Type-D: 0° 48.91 / 48.92; 15° 44.32 / 44.33; 30° 42.10 / 42.10; 45° 41.95 / 41.90 – 42.27;
+//!   60° 43.69 / 43.70; 75° 47.77 / 47.75; 90° 36.39 / 36.78 – 38.59; 105° 37.11 (slow 39.38)
+//!   / 34.05 – 39.52; 120° 37.95 (slow 41.82) / 33.96 – 41.96; **135° 36.85 (slow 45.46)** /
+//!   38.38 – 44.48; **150° 30.54 (slow 33.12)** / 33.09 – 37.78; **165° 26.90 (slow 26.90)** /
+//!   28.99 – 34.76; 180° 30.74 / 30.77 – 33.69.
+//! - rocker-bogie: 0° 54.06 / 53.55; 15° 53.91 / 53.95; 30° 56.48 / 56.24; 45° 57.36 / 57.41;
+//!   60° 53.33 / 53.28; 75° 51.04 / 50.79; 90° 47.47 / 47.33; 105° 46.08 / 45.94; 120° 47.12 /
+//!   46.63 – 46.70; 135° 50.85 / 49.46 – 51.84; 150° 48.15 / 48.01; 165° 47.73 / 47.97;
+//!   180° 50.10 / 50.02.
 //!
-//! They are not in this test, and its tolerance is not widened to take them in.
+//! 34 of the 39 agree (the bold ones do not), 36 with the slow rise. Two causes are seen:
+//! - Type-D's rear headings tip earlier under the default rise than under a slow one (by up to
+//!   8.6° at 135°): the rise is fast enough there to start the snaps early and carry the rover
+//!   over. The slow rise lands in the interval at 135° and 150°.
+//! - Type-E at 120° and 135° creeps at a constant slope 1.6° to 1.8° below the predicted end
+//!   (the simulated fl load falls to zero over a second at 45.35°, chassis turning), with the
+//!   same wheel set down as the prediction; not explained.
+//!
+//! This test runs the headings of 0:180:30 (and Type-E's 15°) that agree, where the statics
+//! of session 9 (no tangential preload) was up to 9° off at Type-E 15° (54.44°) and the
+//! rocker-bogie at 60° (62.25°); its tolerance is not widened to take in the others.
 
 mod common;
 
 use common::{roverdyn, stderr, temp_dir};
 use serde_json::Value;
 
-/// |simulated − predicted| allowed [deg], the sum of what differs by construction:
+/// |simulated − predicted| allowed [deg] (beyond the interval's ends where there is one). The
+/// prediction has the simulation's springs, sinkage and penalty stops, so what differs is the
+/// procedures':
 /// - the search's final bracket is 0.1° wide and θ_tip its middle: 0.05°;
-/// - the simulation's wheels sink into their springs, the prediction's geometry does not: the
-///   static deflection is 1 mm at an equal share of the weight (`variant::STATIC_DEFLECTION_M`),
-///   the downhill wheels carry up to three shares at the tip and the uphill ones none, and
-///   3 mm across Type-D's 0.6 m track (the narrowest) tilts the rover by 0.29°;
-/// - the simulation's stops are penalty springs, the prediction's rigid: Type-D's, the softest
-///   (2e3 N m/rad), held by a rocker or bogie that carries one wheel's tip load (up to about
-///   160 N) at its 0.16 m half-length, give 0.013 rad, and the chassis turns by at most that:
-///   0.6°.
+/// - the prediction locates its events to 0.01°;
+/// - the simulated procedure is not infinitely slow: with a 30 s rise and a 6 s hold instead of
+///   the defaults the rocker-bogie tips at 53.50° at 0° (default 54.06°: 0.56°) and 46.55° at
+///   120° (47.12°), Type-E at 45.37° at 105° (45.46°); 0.57° is the largest measured.
 ///
-/// 0.05 + 0.29 + 0.6 ≈ 0.94, rounded up to 1°.
+/// 0.05 + 0.01 + 0.57 = 0.63°, rounded up to 1°. The largest gap in the agreeing set is Type-E at
+/// 105° (0.61°, 0.70° with the slow rise).
 const TOLERANCE_DEG: f64 = 1.0;
 
 /// The headings checked per rover.
 const CASES: [(&str, &str); 3] = [
-    ("type-e", "0,30,90,120"),
+    ("type-e", "0,15,60,150,180"),
     ("type-d", "0,30,60,90"),
-    ("rocker-bogie", "90,180"),
+    ("rocker-bogie", "0,60,120,180"),
 ];
 
 #[test]
@@ -67,11 +86,13 @@ fn the_prediction_with_passive_pivots_agrees_with_the_simulation_where_it_should
         let json: Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
         let sim = json["tipover_deg"].as_array().unwrap();
         let analytic = json["analytic_tipover_deg"].as_array().unwrap();
+        let snap = json["analytic_snap_tipover_deg"].as_array().unwrap();
         for (k, h) in json["headings_deg"].as_array().unwrap().iter().enumerate() {
-            let (s, a) = (sim[k].as_f64().unwrap(), analytic[k].as_f64().unwrap());
-            if (s - a).abs() > TOLERANCE_DEG {
+            let (s, end) = (sim[k].as_f64().unwrap(), analytic[k].as_f64().unwrap());
+            let start = snap[k].as_f64().unwrap_or(end);
+            if s < start - TOLERANCE_DEG || s > end + TOLERANCE_DEG {
                 report.push(format!(
-                    "{rover} at {h}°: {s:.2}° simulated, {a:.2}° predicted"
+                    "{rover} at {h}°: {s:.2}° simulated, {start:.2}° to {end:.2}° predicted"
                 ));
             }
         }

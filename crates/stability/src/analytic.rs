@@ -1,15 +1,14 @@
 //! The quasi-static prediction set beside the simulated angle (issue: "with the passive pivots
 //! taken into account"): the stability variant's rover as `roverdyn-statics` sees it, at its
-//! initial configuration, every wheel a point support on the plane at its centre less its
-//! radius along the plane's normal, on the variant's stuck normal and tangential contact
-//! springs (the statics' `compliance`: the simulation's wheels are locked and held by friction
-//! μ = 4 on those springs, so their tangential forces are shared as the springs share them, not
-//! along gravity). The variant's drive and steer joints are locked in the model itself, so the
+//! initial configuration, every wheel a sphere on the variant's plane with the variant's normal
+//! and tangential contact springs and μ, its equilibrium followed as the slope rises
+//! (`tipover_along_path`: the tangential springs carry their stretch from shape to shape as the
+//! simulation's do). The variant's drive and steer joints are locked in the model itself, so the
 //! statics holds them without being told.
 
 use crate::variant::Rover;
 use nalgebra::Vector3;
-use roverdyn_statics::{ContactSprings, StandingRover, Support, tipover};
+use roverdyn_statics::{ContactSprings, StandingRover, Support, tipover_along_path};
 use roverdyn_units::{deg_from_rad, rad_from_deg};
 
 /// The prediction at one heading.
@@ -19,6 +18,8 @@ pub struct Prediction {
     pub tipover_deg: f64,
     /// The wheels the statics lifts first.
     pub first_liftoff: Vec<String>,
+    /// Where a snap could carry it over [deg] (`TipoverPrediction::snap_tipover_rad`).
+    pub snap_tipover_deg: Option<f64>,
 }
 
 /// The quasi-static θ_tip of `rover` at `heading_deg`, or why it could not be made.
@@ -50,7 +51,7 @@ pub fn predict(rover: &Rover, heading_deg: f64) -> Result<Prediction, String> {
                 }
                 _ => return Err(format!("wheel `{name}`: the variant gave it no springs")),
             };
-            Ok(Support::sphere_on_plane(
+            let mut support = Support::sphere_on_plane(
                 model,
                 q,
                 name.clone(),
@@ -59,7 +60,10 @@ pub fn predict(rover: &Rover, heading_deg: f64) -> Result<Prediction, String> {
                 w.radius_m,
                 Vector3::z(),
             )
-            .on_springs(springs))
+            .on_springs(springs);
+            // The variant's plane, which it seats the lowest wheel into by its static deflection.
+            support.point_w.z = rover.ground_z_m;
+            Ok(support)
         })
         .collect::<Result<Vec<_>, String>>()?;
     let standing = StandingRover {
@@ -68,7 +72,7 @@ pub fn predict(rover: &Rover, heading_deg: f64) -> Result<Prediction, String> {
         supports,
         locked: Vec::new(),
     };
-    let p = tipover(&standing, rad_from_deg(heading_deg)).map_err(|e| e.to_string())?;
+    let p = tipover_along_path(&standing, rad_from_deg(heading_deg)).map_err(|e| e.to_string())?;
     Ok(Prediction {
         tipover_deg: deg_from_rad(p.tipover_rad),
         first_liftoff: p
@@ -76,5 +80,6 @@ pub fn predict(rover: &Rover, heading_deg: f64) -> Result<Prediction, String> {
             .first()
             .map(|l| l.names.clone())
             .unwrap_or_default(),
+        snap_tipover_deg: p.snap_tipover_rad.map(deg_from_rad),
     })
 }

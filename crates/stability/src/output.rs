@@ -16,6 +16,12 @@
 //!   `first_liftoff`; its grouping is the same window on the slope at which each wheel's
 //!   predicted load reaches zero (wheels that would reach zero within 0.1° above the first
 //!   lift with it), in the order they lift.
+//! - `analytic_snap_tipover_deg`: the same shape, numbers or `null`: the slope below the
+//!   prediction's θ_tip at which its rover first snaps to a shape (a rocker running to its
+//!   stop) releasing more energy than that shape's energy stability margin, so that the snap,
+//!   if it kept its energy, would carry it over; `null` where no snap does. The quasi-static
+//!   prediction cannot tell whether the dampers take enough of a snap's energy; the simulated
+//!   θ_tip of a slow rise lies between the two.
 //! - `wheels`: the contact wheels' names (the order of each result's `liftoff_deg`).
 //! - `margin`: with a requirement, `{ "requirement_deg", "below": [{ heading_deg,
 //!   com_height_m, tipover_deg, short_by_deg }] }`, else `null`.
@@ -100,6 +106,7 @@ impl Report<'_> {
             "status": per(&|r| json!(r.status)),
             "analytic_tipover_deg": per(&|r| json!(r.analytic_tipover_deg)),
             "analytic_first_liftoff": per(&|r| json!(r.analytic_first_liftoff)),
+            "analytic_snap_tipover_deg": per(&|r| json!(r.analytic_snap_tipover_deg)),
             "wheels": self.wheels,
             "margin": self.margin_deg.map(|m| json!({
                 "requirement_deg": m,
@@ -132,7 +139,7 @@ impl Report<'_> {
 }
 
 /// The columns of `stability.csv`, one row per case.
-const CSV_HEADER: [&str; 10] = [
+const CSV_HEADER: [&str; 11] = [
     "heading_deg",
     "com_height_m",
     "tipover_deg",
@@ -143,6 +150,7 @@ const CSV_HEADER: [&str; 10] = [
     "runs",
     "analytic_tipover_deg",
     "analytic_first_liftoff",
+    "analytic_snap_tipover_deg",
 ];
 
 /// `stability.csv`: wheel names joined by `+` (names have no `+`… nor commas, see
@@ -164,6 +172,7 @@ fn csv_text(results: &[HeadingResult]) -> String {
             r.runs.to_string(),
             opt(r.analytic_tipover_deg),
             r.analytic_first_liftoff.join("+"),
+            opt(r.analytic_snap_tipover_deg),
         ]);
     }
     String::from_utf8(out.into_inner().unwrap_or_default()).unwrap_or_default()

@@ -88,6 +88,10 @@ pub struct HeadingResult {
     pub analytic_tipover_deg: Option<f64>,
     /// The wheels the quasi-static prediction lifts first.
     pub analytic_first_liftoff: Vec<String>,
+    /// The slope below it at which the prediction's rover first snaps to a shape whose energy
+    /// stability margin is less than what the snap released [deg]: where a snap that kept its
+    /// energy would carry it over. `None` where no snap does, or the prediction failed.
+    pub analytic_snap_tipover_deg: Option<f64>,
     /// Why the prediction failed, or nothing.
     pub analytic_message: String,
 }
@@ -163,12 +167,14 @@ pub fn find_tipover(
         runs: 0,
         analytic_tipover_deg: None,
         analytic_first_liftoff: Vec::new(),
+        analytic_snap_tipover_deg: None,
         analytic_message: String::new(),
     };
     match crate::analytic::predict(rover, heading_deg) {
         Ok(p) => {
             result.analytic_tipover_deg = Some(p.tipover_deg);
             result.analytic_first_liftoff = p.first_liftoff;
+            result.analytic_snap_tipover_deg = p.snap_tipover_deg;
         }
         Err(m) => result.analytic_message = m,
     }

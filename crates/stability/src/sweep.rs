@@ -77,6 +77,7 @@ pub fn guarded(
             runs: 0,
             analytic_tipover_deg: None,
             analytic_first_liftoff: Vec::new(),
+            analytic_snap_tipover_deg: None,
             analytic_message: String::new(),
         }
     })

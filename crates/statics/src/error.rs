@@ -60,6 +60,9 @@ pub enum StaticsError {
         /// All supports.
         supports: usize,
     },
+    /// A prediction on contact springs was asked of supports without them.
+    #[error("the path prediction needs every support on contact springs")]
+    NeedsSprings,
     /// The model's bodies have no mass, so there is no weight to carry.
     #[error("the rover's bodies have no mass, so there is no weight to carry")]
     NoMass,

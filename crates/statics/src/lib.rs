@@ -41,15 +41,27 @@
 //!   rover before its chassis has turned [`TIP_ROTATION_RAD`] is the tip-over angle
 //!   ([`tipover`]), edges found to 1e-9 rad by bisection.
 //!
+//! # On the experiment's own springs, along the path
+//! [`tipover_along_path`] (`path`) drops the rule that the rover stands in the shape it was
+//! given: it follows the rover's equilibrium on its contact springs as the slope rises, with the
+//! tangential springs' stretch carried from shape to shape and slid at Coulomb's circle, and the
+//! pivots on the model's penalty stops. A mode that a lifted wheel frees is then resisted by the
+//! preload the other springs already hold, which the small-displacement balance above, started
+//! unloaded in each shape, lacks (Type-E at ψ = 15°: 54.4° there, 47.3° here, 47.2° simulated).
+//! It is what `roverdyn stability` sets beside the simulation.
+//!
 //! # API
-//! [`loads`] at one gravity, [`tipover`] at one heading; [`Support::sphere_on_plane`] places a
-//! sphere wheel's contact point (its centre minus r n).
+//! [`loads`] at one gravity, [`tipover`] at one heading, [`tipover_along_path`] at one heading
+//! on springs; [`Support::sphere_on_plane`] places a sphere wheel's contact point (its centre
+//! minus r n).
 
 mod compliance;
 mod equations;
 mod error;
 mod loads;
+mod margin;
 mod motions;
+mod path;
 mod rover;
 mod stance;
 mod tipover;
@@ -57,6 +69,7 @@ mod tipover;
 pub use compliance::ContactSprings;
 pub use error::StaticsError;
 pub use loads::loads;
+pub use path::tipover_along_path;
 pub use rover::{StandingRover, Support};
 pub use stance::TIP_ROTATION_RAD;
 pub use tipover::{Liftoff, TipoverPrediction, tipover};

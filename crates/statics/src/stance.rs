@@ -419,7 +419,7 @@ impl<'r, 'a> Stance<'r, 'a> {
 /// free joint's |ω| and its |v| / [`REACH_M`]. A motion that is nearly a translation (the
 /// rover sliding on wheels past their friction limit) turns little, and a step bounded by its
 /// turning alone would carry it kilometres.
-fn largest_rate(model: &Model, v: &DVector<f64>) -> f64 {
+pub(crate) fn largest_rate(model: &Model, v: &DVector<f64>) -> f64 {
     model
         .joints()
         .iter()

@@ -57,11 +57,16 @@ pub struct TipoverPrediction {
     pub liftoffs: Vec<Liftoff>,
     /// The 1-DoF joints' coordinates [rad or m] in the last shape that stood, by name.
     pub joints_at_tipover: Vec<(String, f64)>,
+    /// [`crate::tipover_along_path`] only: the slope below `tipover_rad` just past which the
+    /// rover snaps to a new shape releasing more energy than that shape's energy stability
+    /// margin, so that the snap may carry it over [rad]. `None` for [`tipover`], and where no
+    /// snap does.
+    pub snap_tipover_rad: Option<f64>,
 }
 
 /// The yaw of the root body (the chassis, see [`root_body`]) [rad]: headings are measured from
 /// its forward axis +x. Zero for a model without one.
-fn root_yaw(rover: &StandingRover<'_>) -> f64 {
+pub(crate) fn root_yaw(rover: &StandingRover<'_>) -> f64 {
     let model = rover.model;
     let Some(root) = root_body(model) else {
         return 0.0;
@@ -122,6 +127,7 @@ pub fn tipover(
         tipover_rad: edge,
         liftoffs,
         joints_at_tipover: shape,
+        snap_tipover_rad: None,
     })
 }
 
@@ -158,7 +164,7 @@ fn find_edge(from: f64, stands: impl Fn(f64) -> bool) -> Result<f64, StaticsErro
 }
 
 /// Appends a lift-off, merged into the last one if it came within [`TOGETHER_RAD`] of it.
-fn record(liftoffs: &mut Vec<Liftoff>, next: Liftoff) {
+pub(crate) fn record(liftoffs: &mut Vec<Liftoff>, next: Liftoff) {
     match liftoffs.last_mut() {
         Some(last) if next.slope_rad - last.slope_rad <= TOGETHER_RAD => {
             // A wheel that touched down and lifted again inside the window is named once.
