@@ -36,17 +36,16 @@
 
 use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
 use roverdyn_multibody::{
-    BodyId, Expressed, FramePort, GravitySchedule, Model, Workspace, add_frame_generalised_force,
-    config_rate, forward_kinematics, project_positions, retract, stop_energy, stop_force,
+    BodyId, Expressed, FramePort, Model, Workspace, add_frame_generalised_force, config_rate,
+    forward_kinematics, project_positions, retract, stop_energy, stop_force,
 };
 use roverdyn_spatial::{Pose, Wrench};
 
-use crate::loads::check_gravity;
 use crate::margin::energy_stability_margin_j;
 use crate::motions::{admissible_motions, unlocked_dofs};
 use crate::rover::total_mass;
 use crate::stance::{TIP_ROTATION_RAD, largest_rate, root_body};
-use crate::tipover::{Liftoff, TipoverPrediction, record, root_yaw};
+use crate::tipover::{Liftoff, SlopeGravity, TipoverPrediction, record};
 use crate::{ContactSprings, StandingRover, StaticsError};
 
 /// The slope's step where nothing happens [rad] (0.5°): the equilibrium is followed from one
@@ -637,18 +636,9 @@ pub fn tipover_along_path(
     rover: &StandingRover<'_>,
     heading_rad: f64,
 ) -> Result<TipoverPrediction, StaticsError> {
-    rover.validate()?;
-    if !heading_rad.is_finite() {
-        return Err(StaticsError::BadInput {
-            what: "heading",
-            value: vec![heading_rad],
-        });
-    }
+    let slopes = SlopeGravity::new(rover, heading_rad)?;
+    let (g0, gravity_at) = (slopes.level, |s: f64| slopes.at(s));
     let model = rover.model;
-    let g0 = model.gravity();
-    check_gravity(&g0)?;
-    let azimuth = heading_rad + root_yaw(rover);
-    let gravity_at = |slope: f64| GravitySchedule::tilt(slope, azimuth) * g0;
     let mut path = Path::new(rover)?;
     let mut state = path.initial_state();
     if path.settle(&mut state, &g0) == Outcome::Tipped {

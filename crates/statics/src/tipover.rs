@@ -66,7 +66,7 @@ pub struct TipoverPrediction {
 
 /// The yaw of the root body (the chassis, see [`root_body`]) [rad]: headings are measured from
 /// its forward axis +x. Zero for a model without one.
-pub(crate) fn root_yaw(rover: &StandingRover<'_>) -> f64 {
+fn root_yaw(rover: &StandingRover<'_>) -> f64 {
     let model = rover.model;
     let Some(root) = root_body(model) else {
         return 0.0;
@@ -75,6 +75,37 @@ pub(crate) fn root_yaw(rover: &StandingRover<'_>) -> f64 {
     forward_kinematics(model, rover.q, &mut ws);
     let x_w = ws.body_pose(root).rotation * Vector3::x();
     x_w.y.atan2(x_w.x)
+}
+
+/// Gravity on the slopes at one heading: level gravity turned about the horizontal axis across
+/// the downhill direction, whose azimuth is the heading from the chassis's forward axis.
+pub(crate) struct SlopeGravity {
+    pub(crate) level: Vector3<f64>,
+    azimuth_rad: f64,
+}
+
+impl SlopeGravity {
+    /// Checks the rover and the heading `heading_rad`.
+    pub(crate) fn new(rover: &StandingRover<'_>, heading_rad: f64) -> Result<Self, StaticsError> {
+        rover.validate()?;
+        if !heading_rad.is_finite() {
+            return Err(StaticsError::BadInput {
+                what: "heading",
+                value: vec![heading_rad],
+            });
+        }
+        let level = rover.model.gravity();
+        check_gravity(&level)?;
+        Ok(Self {
+            level,
+            azimuth_rad: heading_rad + root_yaw(rover),
+        })
+    }
+
+    /// Gravity on the slope `slope_rad`.
+    pub(crate) fn at(&self, slope_rad: f64) -> Vector3<f64> {
+        GravitySchedule::tilt(slope_rad, self.azimuth_rad) * self.level
+    }
 }
 
 /// The predicted tip-over angle at heading `heading_rad` (the downhill direction's azimuth in
@@ -86,17 +117,8 @@ pub fn tipover(
     rover: &StandingRover<'_>,
     heading_rad: f64,
 ) -> Result<TipoverPrediction, StaticsError> {
-    rover.validate()?;
-    if !heading_rad.is_finite() {
-        return Err(StaticsError::BadInput {
-            what: "heading",
-            value: vec![heading_rad],
-        });
-    }
-    let g0 = rover.model.gravity();
-    check_gravity(&g0)?;
-    let azimuth = heading_rad + root_yaw(rover);
-    let gravity_at = |slope: f64| GravitySchedule::tilt(slope, azimuth) * g0;
+    let slopes = SlopeGravity::new(rover, heading_rad)?;
+    let (g0, gravity_at) = (slopes.level, |s: f64| slopes.at(s));
     let scale = Scale::new(rover, &g0);
     let mut stance = Stance::new(rover);
     let level = stance.balance(&g0);

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{G, centre_of_mass, rigid_vehicle, total_mass};
+use common::{G, centre_of_mass, rigid_vehicle, total_mass, with_springs};
 use nalgebra::Vector3;
 use roverdyn_statics::{ContactSprings, tipover_along_path};
 
@@ -23,7 +23,7 @@ fn springs(friction_coefficient: f64) -> ContactSprings {
 }
 
 fn box_on_springs(a: f64, b: f64, mu: f64) -> common::Rig {
-    let mut rig = rigid_vehicle(
+    let rig = rigid_vehicle(
         120.0,
         Vector3::new(0.0, 0.0, 0.7),
         &[
@@ -35,12 +35,7 @@ fn box_on_springs(a: f64, b: f64, mu: f64) -> common::Rig {
         3.0,
         0.15,
     );
-    rig.supports = rig
-        .supports
-        .into_iter()
-        .map(|s| s.on_springs(springs(mu)))
-        .collect();
-    rig
+    with_springs(rig, springs(mu))
 }
 
 /// At the tip the whole weight W stands on the downhill edge's two wheels (one, at a corner

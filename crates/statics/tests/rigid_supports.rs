@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{G, centre_of_mass, rigid_vehicle, total_mass};
+use common::{G, centre_of_mass, rigid_vehicle, total_mass, with_springs};
 use nalgebra::Vector3;
 use roverdyn_statics::{ContactSprings, StaticsError, loads, tipover};
 
@@ -223,7 +223,7 @@ fn a_wheel_free_to_roll_cannot_hold_the_rover_on_a_slope() {
 #[test]
 fn a_box_on_contact_springs_tips_at_the_same_closed_form() {
     let (a, b) = (0.6, 0.45);
-    let mut rig = rigid_vehicle(
+    let rig = rigid_vehicle(
         120.0,
         Vector3::new(0.0, 0.0, 0.7),
         &[
@@ -240,11 +240,7 @@ fn a_box_on_contact_springs_tips_at_the_same_closed_form() {
         tangential_n_per_m: 3.2e5,
         friction_coefficient: 4.0,
     };
-    rig.supports = rig
-        .supports
-        .into_iter()
-        .map(|s| s.on_springs(springs))
-        .collect();
+    let rig = with_springs(rig, springs);
     let h = centre_of_mass(&rig).z;
     for k in HEADINGS_DEG {
         let psi = heading_rad(k);
@@ -270,7 +266,7 @@ fn a_box_on_contact_springs_tips_at_the_same_closed_form() {
 #[test]
 fn a_box_on_slippery_wheels_slides_at_atan_mu_in_every_heading() {
     let (a, b, mu) = (0.6, 0.45, 0.3);
-    let mut rig = rigid_vehicle(
+    let rig = rigid_vehicle(
         120.0,
         Vector3::new(0.0, 0.0, 0.7),
         &[
@@ -287,11 +283,7 @@ fn a_box_on_slippery_wheels_slides_at_atan_mu_in_every_heading() {
         tangential_n_per_m: 3.2e5,
         friction_coefficient: mu,
     };
-    rig.supports = rig
-        .supports
-        .into_iter()
-        .map(|s| s.on_springs(springs))
-        .collect();
+    let rig = with_springs(rig, springs);
     let h = centre_of_mass(&rig).z;
     assert!(mu < b / h, "tipping must not come first");
     for k in HEADINGS_DEG {

@@ -8,7 +8,7 @@ use roverdyn_multibody::{
     BodyId, JointId, JointKind, JointSpec, LoopKind, LoopSpec, Model, ModelBuilder,
 };
 use roverdyn_spatial::{Pose, SpatialInertia};
-use roverdyn_statics::{StandingRover, Support};
+use roverdyn_statics::{ContactSprings, StandingRover, Support};
 
 /// Standard gravity [m/s²].
 pub const G: f64 = 9.81;
@@ -30,6 +30,16 @@ impl Rig {
             locked: self.locked.clone(),
         }
     }
+}
+
+/// `rig` with every support on the contact springs `springs`.
+pub fn with_springs(mut rig: Rig, springs: ContactSprings) -> Rig {
+    rig.supports = rig
+        .supports
+        .into_iter()
+        .map(|s| s.on_springs(springs))
+        .collect();
+    rig
 }
 
 fn box_inertia(mass: f64, com: Vector3<f64>) -> SpatialInertia {
