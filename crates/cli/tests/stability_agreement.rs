@@ -14,33 +14,37 @@
 //! stopped dead). The simulation must lie in it, within the tolerance.
 //!
 //! Left and right headings mirror each other in both, so only 0..180° is run. Measured with
-//! this commit over 0:180:15 (simulated / predicted, degrees; an interval is snap – end;
-//! "slow": the simulation with `--rise-s 30` instead of the default rise):
+//! this commit over 0:180:15 (simulated / predicted, degrees; an interval is snap – end):
 //! - Type-E: 0° 46.37 / 46.39; 15° 47.21 / 47.29; 30° 50.16 / 50.21; 45° 54.98 / 55.31;
 //!   60° 50.77 / 50.54; 75° 47.74 / 47.88; 90° 46.46 / 46.51; 105° 45.46 / 46.07;
-//!   **120° 45.30 (slow 45.30) / 46.95**; **135° 47.44 (slow 47.51) / 49.22**; 150° 48.22 /
-//!   48.45; 165° 47.48 / 47.63; 180° 48.68 / 48.73.
+//!   **120° 45.30 / 46.95**; **135° 47.44 / 49.22**; 150° 48.22 / 48.45; 165° 47.48 / 47.63;
+//!   180° 48.68 / 48.73.
 //! - Type-D: 0° 48.91 / 48.92; 15° 44.32 / 44.33; 30° 42.10 / 42.10; 45° 41.95 / 41.90 – 42.27;
-//!   60° 43.69 / 43.70; 75° 47.77 / 47.75; 90° 36.39 / 36.78 – 38.59; 105° 37.11 (slow 39.38)
-//!   / 34.05 – 39.52; 120° 37.95 (slow 41.82) / 33.96 – 41.96; **135° 36.85 (slow 45.46)** /
-//!   38.38 – 44.48; **150° 30.54 (slow 33.12)** / 33.09 – 37.78; **165° 26.90 (slow 26.90)** /
-//!   28.99 – 34.76; 180° 30.74 / 30.77 – 33.69.
+//!   60° 43.69 / 43.70; 75° 47.77 / 47.75; 90° 36.39 / 36.78 – 38.59; 105° 39.47 /
+//!   34.05 – 39.52; 120° 41.35 / 33.96 – 41.96; **135° 45.56 / 38.38 – 44.48**; 150° 33.20 /
+//!   33.09 – 37.78; **165° 26.90 / 28.99 – 34.76**; 180° 30.74 / 30.77 – 33.69.
 //! - rocker-bogie: 0° 54.06 / 53.55; 15° 53.91 / 53.95; 30° 56.48 / 56.24; 45° 57.36 / 57.41;
 //!   60° 53.33 / 53.28; 75° 51.04 / 50.79; 90° 47.47 / 47.33; 105° 46.08 / 45.94; 120° 47.12 /
-//!   46.63 – 46.70; 135° 50.85 / 49.46 – 51.84; 150° 48.15 / 48.01; 165° 47.73 / 47.97;
+//!   46.63 – 46.70; 135° 50.57 / 49.46 – 51.84; 150° 48.15 / 48.01; 165° 47.73 / 47.97;
 //!   180° 50.10 / 50.02.
 //!
-//! 34 of the 39 agree (the bold ones do not), 36 with the slow rise. Two causes are seen:
-//! - Type-D's rear headings tip earlier under the default rise than under a slow one (by up to
-//!   8.6° at 135°): the rise is fast enough there to start the snaps early and carry the rover
-//!   over. The slow rise lands in the interval at 135° and 150°.
-//! - Type-E at 120° and 135° creeps at a constant slope 1.6° to 1.8° below the predicted end
-//!   (the simulated fl load falls to zero over a second at 45.35°, chassis turning), with the
-//!   same wheel set down as the prediction; not explained.
+//! 35 of the 39 agree; the bold ones do not:
+//! - Type-E at 120° and 135° creeps away at a constant slope 1.6° to 1.8° below the predicted
+//!   end (at 120° the front-left load falls to zero over a second at 45.35°, the chassis
+//!   turning, one wheel sliding at its Coulomb limit), with the same wheels down as the
+//!   prediction; a 30 s rise gives the same. Not explained: the stability of a stance whose
+//!   springs slide depends on the way it moves, which the energy minimum does not test.
+//! - Type-D at 135° stands 1.08° past the predicted end (45.46° with a 30 s rise), and at 165°
+//!   tips 2.1° below the snap (the same with a 30 s rise). Not explained.
 //!
-//! This test runs the headings of 0:180:30 (and Type-E's 15°) that agree, where the statics
-//! of session 9 (no tangential preload) was up to 9° off at Type-E 15° (54.44°) and the
-//! rocker-bogie at 60° (62.25°); its tolerance is not widened to take in the others.
+//! Where the prediction snaps, the settled runs rise slowly from just below the ramp's first
+//! lift-off (`Profile::settled`): with the former 1 s rise Type-D tipped 8.6° early at 135°,
+//! 3.4° at 120°, 2.4° at 105° and 2.7° at 150°, carried over by snaps the fast rise started.
+//!
+//! This test runs the headings of 0:180:30 (and Type-E's 15°, Type-D's 150°, a slow-rise case)
+//! that agree. The statics of session 9 (no tangential preload) was up to 9° off at Type-E 15°
+//! (54.44°) and the rocker-bogie at 60° (62.25°); the tolerance is not widened to take in the
+//! others.
 
 mod common;
 
@@ -63,7 +67,7 @@ const TOLERANCE_DEG: f64 = 1.0;
 /// The headings checked per rover.
 const CASES: [(&str, &str); 3] = [
     ("type-e", "0,15,60,150,180"),
-    ("type-d", "0,30,60,90"),
+    ("type-d", "0,30,60,90,150"),
     ("rocker-bogie", "0,60,120,180"),
 ];
 

@@ -42,7 +42,7 @@ pub fn history_run(
     heading_deg: f64,
     slope_deg: f64,
 ) -> Trial {
-    let profile = Profile::settled(procedure, roverdyn_units::rad_from_deg(slope_deg));
+    let profile = Profile::settled(procedure, roverdyn_units::rad_from_deg(slope_deg), None);
     trial::run(
         rover,
         procedure,

@@ -36,6 +36,10 @@ pub const PREDICTION_HALF_WIDTH_DEG: f64 = 1.5;
 /// together [deg] (conventions).
 pub const TOGETHER_DEG: f64 = 0.1;
 
+/// How far below the ramp's first lift-off a snapping rover's slow rise starts [deg]: the
+/// ramp's 10°/s lags the quasi-static lift-off by a few tenths of a degree at most.
+pub const SLOW_BELOW_LIFTOFF_DEG: f64 = 1.0;
+
 /// How the search at one heading ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -102,6 +106,9 @@ struct Search<'a> {
     procedure: &'a Procedure,
     heading_rad: f64,
     runs: usize,
+    /// Where the settled runs' slow rise starts [deg] (see `Profile::settled`), if earlier
+    /// than their approach.
+    slow_from_deg: Option<f64>,
 }
 
 /// What a settled run said about one slope.
@@ -114,7 +121,8 @@ enum Outcome {
 impl Search<'_> {
     fn settled(&mut self, slope_deg: f64) -> Outcome {
         self.runs += 1;
-        let profile = Profile::settled(self.procedure, rad_from_deg(slope_deg));
+        let slow_from = self.slow_from_deg.map(rad_from_deg);
+        let profile = Profile::settled(self.procedure, rad_from_deg(slope_deg), slow_from);
         match trial::run(
             self.rover,
             self.procedure,
@@ -143,6 +151,7 @@ pub fn find_tipover(
         procedure,
         heading_rad: rad_from_deg(heading_deg),
         runs: 1,
+        slow_from_deg: None,
     };
     let ramp = trial::run(
         rover,
@@ -201,6 +210,11 @@ pub fn find_tipover(
         .copied()
         .fold(guess, f64::min);
     let ramp_bracket = [(first_lift - 1.0).max(0.0), guess];
+    // Where the prediction's rover snaps on the way up, the settled runs rise slowly from
+    // just below the ramp's first lift-off, before which the rover keeps its shape.
+    if result.analytic_snap_tipover_deg.is_some() {
+        search.slow_from_deg = Some(first_lift - SLOW_BELOW_LIFTOFF_DEG);
+    }
     match bisect(&mut search, ramp_bracket, result.analytic_tipover_deg) {
         Ok(Some([lo, hi])) => {
             result.status = Status::Found;

@@ -82,18 +82,21 @@ impl Profile {
 
     /// Level for `settle_s`, a half-cosine rise to `approach_rad` below `slope_rad` over
     /// `rise_s`, another over the last `approach_rad` in `approach_s`, then held for `hold_s`.
+    /// With `slow_from_rad` below the approach, the slow part starts there instead, at the
+    /// approach's mean rate: where the rover's shape snaps on the way up (a rocker running to
+    /// its stop), a fast rise through the snap can carry it over (Type-D at ψ = 135° tipped
+    /// at 36.9° after a 1 s rise, at 45.5° after a 30 s one).
     /// Half-cosines have no jump in the slope's rate at either end, so the suspension is not
     /// kicked; the slow approach matters because the rover's rocking stiffness vanishes as the
     /// slope nears θ_tip, so its lag behind a fast rise grows without bound there (on the box
     /// vehicle at ψ = 30°, a 1 s rise tips 0.35° early, a slow approach as this one 0.05°).
-    pub fn settled(p: &Procedure, slope_rad: f64) -> Self {
+    pub fn settled(p: &Procedure, slope_rad: f64, slow_from_rad: Option<f64>) -> Self {
         let approach_from = (slope_rad - p.approach_rad).max(0.0);
+        let slow_from = slow_from_rad.map_or(approach_from, |s| s.clamp(0.0, approach_from));
+        let slow_s = p.approach_s * (slope_rad - slow_from) / p.approach_rad;
         let mut knots = vec![(0.0, 0.0)];
         let mut t = p.settle_s;
-        for (from, to, span) in [
-            (0.0, approach_from, p.rise_s),
-            (approach_from, slope_rad, p.approach_s),
-        ] {
+        for (from, to, span) in [(0.0, slow_from, p.rise_s), (slow_from, slope_rad, slow_s)] {
             if to > from {
                 half_cosine(&mut knots, t, span, from, to);
                 t += span;

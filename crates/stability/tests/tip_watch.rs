@@ -37,7 +37,7 @@ fn a_tipping_run_ends_one_follow_time_after_the_tip_and_a_standing_one_at_its_en
     let stood = history_run(&rover, &p, 0.0, slope_deg);
     assert_eq!(stood.verdict, Verdict::Stood);
     let last_s = stood.history.unwrap().last().unwrap().t_s;
-    let duration_s = Profile::settled(&p, slope_deg.to_radians()).duration_s;
+    let duration_s = Profile::settled(&p, slope_deg.to_radians(), None).duration_s;
     assert!(
         (last_s - duration_s).abs() < 1e-9,
         "{last_s} s of {duration_s} s"
