@@ -38,6 +38,7 @@ pub mod ids;
 pub mod law;
 pub mod ode;
 pub mod order;
+pub mod parts;
 pub mod signal;
 pub mod spec;
 pub mod stiff;
@@ -53,6 +54,7 @@ pub use graph::{Bond, BondGraph, Element, ElementKind, Modulus, PortCausality, S
 pub use ids::{BlockId, BondId, ElementId, InputId};
 pub use law::{CustomLaw, Law, ScalarLaw};
 pub use ode::BondGraphOde;
+pub use parts::Parts;
 pub use signal::SignalRef;
 pub use stiff::StiffState;
 pub use system::{System, Workspace};

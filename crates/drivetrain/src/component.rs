@@ -21,6 +21,7 @@
 //! resistors', and `stored_energy` = the graph's H(x).
 
 use crate::error::ComponentError;
+use crate::implicit::Linearization;
 use crate::probe::Probe;
 use roverdyn_bondgraph::{BondId, ElementId, ElementKind, EvalError, PortCausality, StiffState};
 use roverdyn_bondgraph::{System, Workspace};
@@ -32,28 +33,28 @@ use std::cell::RefCell;
 
 /// One joint port: a graph port and the joint it drives.
 #[derive(Debug, Clone)]
-struct JointLink {
+pub(crate) struct JointLink {
     port_name: String,
     joint: String,
-    port: ElementId,
-    bond: BondId,
+    pub(crate) port: ElementId,
+    pub(crate) bond: BondId,
     /// Index of the port's imposed flow in the graph's input vector.
-    input: usize,
+    pub(crate) input: usize,
     /// +1 if the bond points into the port: the bond's flow is then q̇, otherwise −q̇, so that
     /// the power into the port, τ·q̇ with τ the bond's effort, is the power into the mechanism.
-    sign: f64,
+    pub(crate) sign: f64,
     /// The joint's rate index in `v` and `tau`.
-    dof: usize,
+    pub(crate) dof: usize,
 }
 
 /// Buffers for one evaluation of the graph: the full state (with the accumulators, held at 0),
 /// inputs, rates and the bond variables.
 #[derive(Debug, Clone)]
-struct Scratch {
-    ws: Workspace,
-    x: Vec<f64>,
-    u: Vec<f64>,
-    dx: Vec<f64>,
+pub(crate) struct Scratch {
+    pub(crate) ws: Workspace,
+    pub(crate) x: Vec<f64>,
+    pub(crate) u: Vec<f64>,
+    pub(crate) dx: Vec<f64>,
 }
 
 /// A bond graph joined to the mechanism's joints; see the module documentation.
@@ -68,6 +69,8 @@ pub struct BondGraphComponent {
     /// The stores with a stiff self-term (motor windings, rotors against gearbox friction),
     /// found once.
     stiff: Vec<StiffState>,
+    /// The linearisation for the implicit integrator's evaluations ([`crate::implicit`]).
+    implicit: Linearization,
     scratch: RefCell<Scratch>,
     error: Option<EvalError>,
 }
@@ -116,6 +119,7 @@ impl BondGraphComponent {
         }
         let n_states = system.energy_accumulator_offset();
         let stiff = system.stiff_states();
+        let implicit = Linearization::new(&system, &links, n_states);
         let scratch = Scratch {
             ws: system.workspace(),
             x: vec![0.0; system.nx()],
@@ -129,6 +133,7 @@ impl BondGraphComponent {
             outputs: Vec::new(),
             n_states,
             stiff,
+            implicit,
             scratch: RefCell::new(scratch),
             error: None,
         })
@@ -376,6 +381,22 @@ impl Component for BondGraphComponent {
         self.error.take().map(|e| e.to_string())
     }
 
+    fn linearly_implicit(&self) -> bool {
+        true
+    }
+
+    fn finish_implicit(
+        &mut self,
+        _states: ComponentStates<'_>,
+        v: &nalgebra::DVector<f64>,
+        vdot: &[f64],
+        _h: f64,
+        rates: &mut [f64],
+    ) -> f64 {
+        self.implicit
+            .finish(&self.system, &self.links, v, vdot, rates)
+    }
+
     fn stiff_diagonal(&self, continuous: &[f64], lambda: &mut [f64], energy_weight: &mut [f64]) {
         for s in &self.stiff {
             lambda[s.offset] = s.lambda_per_s(continuous[s.offset]);
@@ -391,14 +412,25 @@ impl Component for BondGraphComponent {
         efforts: &mut PortEfforts,
     ) -> ComponentPower {
         let s = self.scratch.get_mut();
-        match Self::run(&self.system, &self.links, s, view, states) {
-            Ok(power) => {
-                rates.copy_from_slice(&s.dx[..self.n_states]);
+        let result = Self::run(&self.system, &self.links, s, view, states).and_then(|power| {
+            rates.copy_from_slice(&s.dx[..self.n_states]);
+            let Some(h) = efforts.implicit_step_s() else {
                 for l in &self.links {
                     efforts.tau[l.dof] += self.system.effort(&s.ws, l.bond)[0];
                 }
-                power
+                return Ok(power);
+            };
+            self.implicit
+                .prepare(&self.system, &self.links, s, view.t, view.v, h)?;
+            for (j, l) in self.links.iter().enumerate() {
+                let (dtau, damper) = self.implicit.port_terms(j);
+                efforts.tau[l.dof] += self.implicit.effort(j) + dtau;
+                efforts.joint_dampers[l.dof] += damper;
             }
+            Ok(power)
+        });
+        match result {
+            Ok(power) => power,
             Err(e) => {
                 // Poison the step: the simulator's health check stops the run on the
                 // non-finite state, and `take_error` says why.

@@ -15,6 +15,7 @@
 mod actuators;
 mod component;
 mod error;
+mod implicit;
 mod probe;
 mod section;
 mod servo;

@@ -23,6 +23,12 @@
 //! `h·wᵢ xᵢ ẋᵢ`, and the difference is booked as for [`crate::etdrk4`]. Their sum is the step's
 //! numerical dissipation ([`StepInfo::numerical_dissipation_j`]); it is `O(h²)` per step, so
 //! it vanishes as `h → 0`.
+//!
+//! **Components taken linearly implicitly.** A system may give, inside its implicit rates, the
+//! rates of a linearly implicit step of some of its auxiliary states coupled to the joint rates
+//! (a drivetrain's windings, rotors, shaft springs and controllers:
+//! [`ManifoldOde::implicit_stiff_diagonal`] then leaves them out of the diagonal above, and
+//! [`ManifoldOde::implicit_defect_j`] books what that update removed).
 
 use crate::dims::{Dims, all_finite};
 use crate::error::IntegrateError;
@@ -70,14 +76,14 @@ impl ImplicitEuler {
         dt: f64,
     ) -> Result<StepInfo, IntegrateError> {
         self.dims.check_call(sys, t, q, x, dt)?;
-        sys.stiff_diagonal(x, &mut self.lambda, &mut self.weight);
+        sys.implicit_stiff_diagonal(x, &mut self.lambda, &mut self.weight);
         let implicit = sys.rates_implicit(t, q, x, dt, &mut self.dq, &mut self.dx);
         if !implicit {
             sys.rates(t, q, x, &mut self.dq, &mut self.dx);
         }
         let stores = self.update_rates(dt, x);
         let damping = if implicit {
-            self.damping_defect(sys, dt, x)
+            self.damping_defect(sys, dt, x) + sys.implicit_defect_j()
         } else {
             0.0
         };

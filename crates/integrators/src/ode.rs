@@ -97,6 +97,27 @@ pub trait ManifoldOde {
         0.0
     }
 
+    /// The stiff diagonal the implicit-damping method takes itself: that of
+    /// [`ManifoldOde::stiff_diagonal`] without the states that [`ManifoldOde::rates_implicit`]
+    /// already gives as the rates of their own linearly implicit update. The default is the
+    /// whole stiff diagonal.
+    fn implicit_stiff_diagonal(
+        &self,
+        x: &DVector<f64>,
+        lambda: &mut DVector<f64>,
+        energy_weight: &mut DVector<f64>,
+    ) {
+        self.stiff_diagonal(x, lambda, energy_weight);
+    }
+
+    /// The energy [J] that the linearly implicit updates inside the last
+    /// [`ManifoldOde::rates_implicit`] call that returned `true` remove over a step beyond what
+    /// the rates booked and beyond the damping matrix's share ([`ManifoldOde::damping_form`]);
+    /// the implicit method adds it to the step's numerical dissipation. The default is 0.
+    fn implicit_defect_j(&self) -> f64 {
+        0.0
+    }
+
     /// Optional fast path for the semi-implicit Euler method: writes only the tangent rate of `q`
     /// at `(t, q, x)` into `dq` and returns `true`.
     ///

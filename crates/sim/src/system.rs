@@ -45,6 +45,9 @@ pub struct AssembledSystem<'m> {
     /// Joint rates copied out of `x`, so that `rates` does not allocate.
     v: DVector<f64>,
 
+    /// The energy the components' linearly implicit updates removed in the last implicit
+    /// evaluation ([`roverdyn_system::Component::finish_implicit`]) [J].
+    implicit_defect_j: f64,
     /// The first dynamics error met inside `rates`, which cannot return one; the stepper checks it.
     error: Option<DynamicsError>,
     /// Stage timers of the rate evaluations.
@@ -70,6 +73,7 @@ impl<'m> AssembledSystem<'m> {
             kinematics_of: KinematicsKey::new(model.nq(), model.nv()),
             efforts: PortEfforts::new(model.nv()),
             v: DVector::zeros(model.nv()),
+            implicit_defect_j: 0.0,
             error: None,
             timer: StageTimer::default(),
         })
@@ -191,7 +195,7 @@ impl<'m> AssembledSystem<'m> {
         mb::config_rate(self.model, q, &self.v, dq);
         self.ws.set_time(self.model, t);
         self.efforts.clear();
-        self.efforts.request_dampers(damping_step.is_some());
+        self.efforts.request_implicit_step(damping_step);
         let (supplied, dissipated) = if self.components.is_empty() {
             (0.0, 0.0)
         } else {
@@ -211,6 +215,42 @@ impl<'m> AssembledSystem<'m> {
             dx[self.layout.audit(Audit::Supplied)] += schedule_power(self.model, s, t, &self.ws);
         }
         self.timer.stop(Stage::Dynamics, start);
+        if let Some(h) = damping_step {
+            self.finish_implicit_stage(x, frozen, h, dx);
+        }
+    }
+
+    /// After the implicit dynamics: each component that takes its states linearly implicitly
+    /// turns its rates into those of its implicit update for the joint accelerations just
+    /// found; their energy defects are summed for the integrator.
+    fn finish_implicit_stage(
+        &mut self,
+        x: &DVector<f64>,
+        frozen: (&[f64], &TerrainState),
+        h: f64,
+        dx: &mut DVector<f64>,
+    ) {
+        self.implicit_defect_j = 0.0;
+        let nv = self.model.nv();
+        let (vdot, rest) = dx.as_mut_slice().split_at_mut(nv);
+        for (k, c) in self.components.iter_mut().enumerate() {
+            if !c.linearly_implicit() {
+                continue;
+            }
+            let start = self.timer.start();
+            let r = self.layout.component(k);
+            let states =
+                self.layout
+                    .component_states(k, x.as_slice(), frozen, self.signals.inputs(k));
+            self.implicit_defect_j += c.finish_implicit(
+                states,
+                &self.v,
+                vdot,
+                h,
+                &mut rest[r.start - nv..r.end - nv],
+            );
+            self.timer.stop(Stage::Forces, start);
+        }
     }
 
     /// Stages contacts and component forces: the signal path is published, then every
@@ -323,6 +363,32 @@ impl<'m> AssembledSystem<'m> {
     }
 }
 
+impl AssembledSystem<'_> {
+    /// The components' stiff diagonals at their states, laid out as `x`; without those that
+    /// take their states linearly implicitly when `implicit`.
+    fn stiff_diagonal(
+        &self,
+        x: &DVector<f64>,
+        lambda: &mut DVector<f64>,
+        energy_weight: &mut DVector<f64>,
+        implicit: bool,
+    ) {
+        lambda.fill(0.0);
+        energy_weight.fill(0.0);
+        for (k, c) in self.components.iter().enumerate() {
+            if implicit && c.linearly_implicit() {
+                continue;
+            }
+            let r = self.layout.component(k);
+            c.stiff_diagonal(
+                &x.as_slice()[r.clone()],
+                &mut lambda.as_mut_slice()[r.clone()],
+                &mut energy_weight.as_mut_slice()[r],
+            );
+        }
+    }
+}
+
 /// The power the gravity schedule supplies, `∂V/∂t = −ġ(t)·Σ mᵢ cᵢ` [W]: the explicit time
 /// change of the potential `V = −Σ mᵢ g(t)·cᵢ` at the kinematics in `ws`
 /// ([`roverdyn_multibody::GravitySchedule`]).
@@ -408,17 +474,22 @@ impl ManifoldOde for Stepping<'_, '_> {
         lambda: &mut DVector<f64>,
         energy_weight: &mut DVector<f64>,
     ) {
-        lambda.fill(0.0);
-        energy_weight.fill(0.0);
-        let layout = &self.sys.layout;
-        for (k, c) in self.sys.components.iter().enumerate() {
-            let r = layout.component(k);
-            c.stiff_diagonal(
-                &x.as_slice()[r.clone()],
-                &mut lambda.as_mut_slice()[r.clone()],
-                &mut energy_weight.as_mut_slice()[r],
-            );
-        }
+        self.sys.stiff_diagonal(x, lambda, energy_weight, false);
+    }
+
+    /// The stiff diagonals of the components that do not take their states linearly
+    /// implicitly themselves.
+    fn implicit_stiff_diagonal(
+        &self,
+        x: &DVector<f64>,
+        lambda: &mut DVector<f64>,
+        energy_weight: &mut DVector<f64>,
+    ) {
+        self.sys.stiff_diagonal(x, lambda, energy_weight, true);
+    }
+
+    fn implicit_defect_j(&self) -> f64 {
+        self.sys.implicit_defect_j
     }
 
     /// Reference magnitudes for the adaptive step control: a free joint's position components

@@ -53,6 +53,8 @@ pub struct PortEfforts {
     pub joint_dampers: DVector<f64>,
     /// Whether this evaluation is an implicit one that reads `dampers`.
     dampers_requested: bool,
+    /// The step `h` of that implicit evaluation, if the caller gave it.
+    implicit_step_s: Option<f64>,
 }
 
 impl PortEfforts {
@@ -64,6 +66,7 @@ impl PortEfforts {
             dampers: Vec::new(),
             joint_dampers: DVector::zeros(nv),
             dampers_requested: false,
+            implicit_step_s: None,
         }
     }
 
@@ -78,6 +81,20 @@ impl PortEfforts {
     /// Asks the components of the next evaluations to add their dampers, or not.
     pub fn request_dampers(&mut self, on: bool) {
         self.dampers_requested = on;
+        self.implicit_step_s = None;
+    }
+
+    /// Asks for the dampers of an implicit evaluation of step `h` (`Some`), or for none.
+    /// A component that takes its own states linearly implicitly
+    /// ([`Component::linearly_implicit`]) needs `h`.
+    pub fn request_implicit_step(&mut self, h: Option<f64>) {
+        self.dampers_requested = h.is_some();
+        self.implicit_step_s = h;
+    }
+
+    /// The step of the implicit evaluation, if this is one that gave it.
+    pub fn implicit_step_s(&self) -> Option<f64> {
+        self.implicit_step_s
     }
 
     /// Whether the evaluation wants the components' dampers beside their efforts.
@@ -242,6 +259,34 @@ pub trait Component: Send {
     /// a motor winding's `−R/L` is the example. The default declares none.
     fn stiff_diagonal(&self, continuous: &[f64], lambda: &mut [f64], energy_weight: &mut [f64]) {
         let _ = (continuous, lambda, energy_weight);
+    }
+
+    /// Whether, in an implicit evaluation of step `h` ([`PortEfforts::implicit_step_s`]), it
+    /// takes its own states linearly implicitly together with its ports' joint rates: its
+    /// [`Component::evaluate`] then adds the joint dampers and efforts of that step, and
+    /// [`Component::finish_implicit`] gives its states' rates once the joint accelerations are
+    /// known. The integrator then leaves its [`Component::stiff_diagonal`] alone. The default
+    /// is no.
+    fn linearly_implicit(&self) -> bool {
+        false
+    }
+
+    /// After the dynamics of an implicit evaluation of step `h` in which it took its states
+    /// linearly implicitly: rewrites `rates` (length `n_states`, holding what `evaluate` wrote)
+    /// with the rates of its linearly implicit update for the joint rates `v` and
+    /// accelerations `vdot`, and returns the energy the implicit terms removed from the
+    /// assembly over the step beyond what the stages booked [J], for the audit's numerical
+    /// dissipation. The default (a component that is not linearly implicit) changes nothing.
+    fn finish_implicit(
+        &mut self,
+        states: ComponentStates<'_>,
+        v: &DVector<f64>,
+        vdot: &[f64],
+        h: f64,
+        rates: &mut [f64],
+    ) -> f64 {
+        let _ = (states, v, vdot, h, rates);
+        0.0
     }
 
     /// Number of discrete states it carries: values changed only in `after_step` that later

@@ -117,17 +117,51 @@ fn rim_stress(
     theta: f64,
     theta_e: f64,
 ) -> RimStress {
-    let depth = (r * (theta_e.cos() - cos1)).max(0.0);
+    let normal = normal_stress(t, memory, r, theta_c, cos1, theta_e.cos(), theta_e);
+    let sines = (theta_c.sin(), theta.sin());
+    shear_stress(t, rs, theta_c, rho, theta, sines, normal)
+}
+
+/// σ and the Mohr-Coulomb strength at equivalent front angle `theta_e` (with its cosine), or
+/// `None` ahead of the contact (`θe ≥ θc`). σ depends on θe alone, so the front and rear
+/// nodes that share a θe share it.
+fn normal_stress(
+    t: &SoilTerms,
+    memory: &SoilMemory,
+    r: f64,
+    theta_c: f64,
+    cos1: f64,
+    cos_e: f64,
+    theta_e: f64,
+) -> Option<(f64, f64)> {
+    let depth = (r * (cos_e - cos1)).max(0.0);
     if theta_e >= theta_c {
+        return None;
+    }
+    let sigma = memory.pressure_pa(t.modulus, t.n, t.ku, depth);
+    Some((sigma, t.c + sigma * t.tan_phi))
+}
+
+/// The stresses at rim angle `theta` (`sines`: sin θc, sin θ) for the normal stress and
+/// strength of its θe ([`normal_stress`]).
+fn shear_stress(
+    t: &SoilTerms,
+    rs: f64,
+    theta_c: f64,
+    rho: f64,
+    theta: f64,
+    sines: (f64, f64),
+    normal: Option<(f64, f64)>,
+) -> RimStress {
+    let Some((sigma, tau_max)) = normal else {
         return RimStress {
             normal_pa: 0.0,
             shear_pa: 0.0,
             shear_strength_pa: t.c,
         };
-    }
-    let sigma = memory.pressure_pa(t.modulus, t.n, t.ku, depth);
-    let tau_max = t.c + sigma * t.tan_phi;
-    let j = crate::laws::shear_displacement::rigid_wheel_m(rs, theta_c, theta, rho);
+    };
+    let j =
+        crate::laws::shear_displacement::rigid_wheel_with_sines_m(rs, theta_c, theta, sines, rho);
     RimStress {
         normal_pa: sigma,
         shear_pa: tau_max * mobilised(j, t.k_shear),
@@ -395,13 +429,15 @@ impl WongReece {
         let cos1 = theta1.cos();
         // Accumulators of ∫σcos, ∫σsin, ∫τcos, ∫τsin, ∫τ, ∫τy, ∫Rb·lever.
         let mut acc = [0.0f64; 7];
-        let mut point = |theta: f64, weight: f64, theta_e: f64| {
+        let sin_c = theta_c.sin();
+        // One node at rim angle θ (its sine and cosine given) of equivalent angle θe, with the
+        // normal stress of that θe.
+        let mut point = |theta: f64, (s, c): (f64, f64), weight: f64, theta_e: f64, normal| {
             let RimStress {
                 normal_pa: sigma,
                 shear_pa: tau,
                 shear_strength_pa: tau_max,
-            } = rim_stress(t, memory, r, rs, theta_c, cos1, rho, theta, theta_e);
-            let (s, c) = theta.sin_cos();
+            } = shear_stress(t, rs, theta_c, rho, theta, (sin_c, s), normal);
             acc[0] += weight * sigma * c;
             acc[1] += weight * sigma * s;
             acc[2] += weight * tau * c;
@@ -411,7 +447,7 @@ impl WongReece {
                 let jy = lateral::shear_displacement_m(rs, theta_c, theta, rho, tan_beta);
                 acc[5] += weight * tau_max * mobilised(jy, t.k_lateral);
                 if let Some(gamma) = t.weight_density {
-                    let h = (r * (theta.cos() - cos1)).max(0.0);
+                    let h = (r * (c - cos1)).max(0.0);
                     let rb = hegedus_bulldozing::hegedus_per_width_n_per_m(
                         h,
                         t.c,
@@ -422,6 +458,8 @@ impl WongReece {
                 }
             }
         };
+        let normal_at =
+            |cos_e: f64, theta_e: f64| normal_stress(t, memory, r, theta_c, cos1, cos_e, theta_e);
         // Integrate in the equivalent front angle θe ∈ [θm, θc], split where the reloading law
         // has its kink; each piece's end nearer θc carries the (θc − θe)ⁿ behaviour.
         let pieces: [(f64, f64); 2] = match a.theta_u {
@@ -444,20 +482,22 @@ impl WongReece {
             for (u, wt) in self.rule.nodes.iter().zip(&self.rule.weights) {
                 let theta_e = hi + span * u * u;
                 let weight = -wt * 2.0 * span * u;
-                point(theta_e, weight, theta_e);
+                let front = theta_e.sin_cos();
+                let normal = normal_at(front.1, theta_e);
+                point(theta_e, front, weight, theta_e, normal);
                 if rear_scale > 0.0 {
-                    point(
-                        -theta2 + (theta_c - theta_e) * rear_scale,
-                        weight * rear_scale,
-                        theta_e,
-                    );
+                    let theta = -theta2 + (theta_c - theta_e) * rear_scale;
+                    point(theta, theta.sin_cos(), weight * rear_scale, theta_e, normal);
                 }
             }
         }
         if rear_scale == 0.0 && theta_m + theta2 > 0.0 {
             let span = theta_m + theta2;
+            let theta_e = theta_c - 1e-15;
+            let normal = normal_at(theta_e.cos(), theta_e);
             for (u, wt) in self.rule.nodes.iter().zip(&self.rule.weights) {
-                point(-theta2 + span * u, wt * span, theta_c - 1e-15);
+                let theta = -theta2 + span * u;
+                point(theta, theta.sin_cos(), wt * span, theta_e, normal);
             }
         }
         let sinkage = r * (1.0 - cos1);

@@ -17,7 +17,20 @@ pub fn plate_m(slip_velocity_m_per_s: f64, time_s: f64) -> f64 {
 /// A locked wheel (`ρ = ∞`) slides by the whole travelled distance; `speed_ratio = INFINITY`
 /// returns `-INFINITY` for `θ < θ1`.
 pub fn rigid_wheel_m(radius_m: f64, entry_angle_rad: f64, theta_rad: f64, speed_ratio: f64) -> f64 {
-    let sin_part = entry_angle_rad.sin() - theta_rad.sin();
+    let sines = (entry_angle_rad.sin(), theta_rad.sin());
+    rigid_wheel_with_sines_m(radius_m, entry_angle_rad, theta_rad, sines, speed_ratio)
+}
+
+/// [`rigid_wheel_m`] with `(sin θ1, sin θ)` given: a quadrature over the rim reuses the sine
+/// of each node's angle and the entry angle's sine for every node.
+pub fn rigid_wheel_with_sines_m(
+    radius_m: f64,
+    entry_angle_rad: f64,
+    theta_rad: f64,
+    (sin_entry, sin_theta): (f64, f64),
+    speed_ratio: f64,
+) -> f64 {
+    let sin_part = sin_entry - sin_theta;
     if speed_ratio.is_infinite() {
         return if sin_part > 0.0 {
             f64::NEG_INFINITY
