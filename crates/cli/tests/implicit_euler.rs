@@ -6,7 +6,9 @@
 //!   where semi-implicit Euler diverges;
 //! - the same rover driving off, at 1 ms, with its Wong–Reece rolling forces' slopes given to
 //!   the integrator (`contact::contact_damper`), against RK4 at the default 0.4 ms;
-//! - the peer's rover with Wong–Reece wheels on LETE sand at 5 ms, against RK4 at 0.2 ms.
+//! - the peer's rover with Wong–Reece wheels on LETE sand at 5 ms, against RK4 at 0.2 ms;
+//! - `examples/rover_on_sand.toml` (DC drives, stepped linearly implicitly with their joints) at
+//!   10 ms, where semi-implicit Euler diverges at 5 ms, against the file's RK4 at 0.2 ms.
 
 use std::path::{Path, PathBuf};
 
@@ -194,7 +196,8 @@ fn a_driving_wong_reece_rover_at_one_millisecond_keeps_the_distance_and_loads_of
          {mean_gap:.2e}, peaks within {peak_gap:.2e}, residual {residual:.3e} J"
     );
     // Measured when this was written: distance +0.05 %, means 0.25 %, peaks 1.0 %, residual
-    // 0.15 J. With the rolling forces explicit (only the normal damper implicit) the same run
+    // 0.15 J; with the drivetrain stepped linearly implicitly too (crates/drivetrain/src/
+    // implicit.rs): distance −0.02 %, means 0.25 %, peaks 0.97 %, residual 0.16 J. With the rolling forces explicit (only the normal damper implicit) the same run
     // was 2.9 % short, its peaks 29 % high and its residual 18 J: the bounds sit between.
     assert!((d_imp / d_ref - 1.0).abs() < 0.005, "{d_imp} vs {d_ref} m");
     assert!(mean_gap < 0.01, "mean loads off by {mean_gap}");
@@ -242,4 +245,80 @@ fn the_peer_rover_on_wong_reece_wheels_at_five_milliseconds_keeps_the_loads_of_r
     for d in [imp, reference, dir] {
         std::fs::remove_dir_all(d).unwrap();
     }
+}
+
+/// `roverdyn traverse` of `scenario` with `integrator` at `dt_s`: its `traverse.json` and its
+/// summary, or `None` if the run did not complete.
+fn traverse_with(
+    scenario: &str,
+    tag: &str,
+    integrator: &str,
+    dt_s: f64,
+) -> Option<(serde_json::Value, serde_json::Value)> {
+    let dir = out_dir(tag);
+    let integ = format!("simulation.integrator=\"{integrator}\"");
+    let dt = format!("simulation.dt_s={dt_s}");
+    let out = roverdyn(&[
+        "traverse",
+        scenario,
+        "--set",
+        &integ,
+        "--set",
+        &dt,
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let result = out.status.success().then(|| {
+        let t = std::fs::read_to_string(dir.join("traverse.json")).unwrap();
+        (serde_json::from_str(&t).unwrap(), summary(&dir))
+    });
+    std::fs::remove_dir_all(dir).unwrap();
+    result
+}
+
+#[test]
+fn the_dc_driven_rover_on_sand_at_ten_milliseconds_keeps_the_traverse_of_rk4() {
+    // examples/rover_on_sand.toml: four Wong–Reece wheels on RE 40 + 156:1 drives, whose
+    // drivetrains implicit Euler steps linearly implicitly with their joints
+    // (crates/drivetrain/src/implicit.rs). Reference: the file's own RK4 at 0.2 ms.
+    let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/rover_on_sand.toml")
+        .to_string_lossy()
+        .into_owned();
+    // The gearhead's shaft spring on the wheel bounds explicit steps at 1.7 ms.
+    assert!(traverse_with(&file, "sand-sie", "semi-implicit-euler", 5e-3).is_none());
+    let (reference, _) = traverse_with(&file, "sand-ref", "rk4", 2e-4).unwrap();
+    let (t, s) = traverse_with(&file, "sand-imp", "implicit-euler", 1e-2).unwrap();
+    let gap = |a: &serde_json::Value, b: &serde_json::Value| {
+        (a.as_f64().unwrap() / b.as_f64().unwrap() - 1.0).abs()
+    };
+    let mut gaps = vec![
+        ("distance", gap(&t["distance_m"], &reference["distance_m"])),
+        ("mean slip", gap(&t["mean_slip"], &reference["mean_slip"])),
+        (
+            "energy",
+            gap(&t["supplied_energy_j"], &reference["supplied_energy_j"]),
+        ),
+    ];
+    let wheels = t["wheels"].as_array().unwrap();
+    for (w, r) in wheels.iter().zip(reference["wheels"].as_array().unwrap()) {
+        gaps.push((
+            "mean sinkage",
+            gap(&w["mean_sinkage_m"], &r["mean_sinkage_m"]),
+        ));
+        gaps.push(("mean load", gap(&w["mean_load_n"], &r["mean_load_n"])));
+    }
+    println!("rover on sand at 10 ms against RK4 at 0.2 ms: {gaps:?}");
+    // Issue 10's 1 % (measured when this was written: at most 0.35 %, the mean loads; the peak
+    // loads of the settling drop and the drive's start are 13 % off and are not asserted).
+    for (what, g) in gaps {
+        assert!(g < 0.01, "{what} off by {g}");
+    }
+    let supplied = reference["supplied_energy_j"].as_f64().unwrap();
+    let residual = s["final_energy_residual_j"].as_f64().unwrap();
+    let dissipated = s["numerical_dissipation_j"].as_f64().unwrap();
+    // The implicit step's losses are booked (1.3 J measured), the residual stays below 1 % of
+    // the energy supplied (1.2 J of 305 J measured).
+    assert!(dissipated > 0.0, "numerical dissipation {dissipated} J");
+    assert!(residual.abs() < 0.01 * supplied, "residual {residual} J");
 }
