@@ -430,6 +430,13 @@ impl WongReece {
         // Accumulators of ∫σcos, ∫σsin, ∫τcos, ∫τsin, ∫τ, ∫τy, ∫Rb·lever.
         let mut acc = [0.0f64; 7];
         let sin_c = theta_c.sin();
+        // Hegedus's coefficients are the soil's: once per evaluation, not per node.
+        let side_bulldozing = t.weight_density.filter(|_| tan_beta != 0.0).map(|gamma| {
+            (
+                gamma,
+                hegedus_bulldozing::coefficients(soil.friction_angle_rad),
+            )
+        });
         // One node at rim angle θ (its sine and cosine given) of equivalent angle θe, with the
         // normal stress of that θe.
         let mut point = |theta: f64, (s, c): (f64, f64), weight: f64, theta_e: f64, normal| {
@@ -446,15 +453,10 @@ impl WongReece {
             if tan_beta != 0.0 && theta_e < theta_c {
                 let jy = lateral::shear_displacement_m(rs, theta_c, theta, rho, tan_beta);
                 acc[5] += weight * tau_max * mobilised(jy, t.k_lateral);
-                if let Some(gamma) = t.weight_density {
+                if let Some((gamma, d)) = side_bulldozing {
                     let h = (r * (c - cos1)).max(0.0);
-                    let rb = hegedus_bulldozing::hegedus_per_width_n_per_m(
-                        h,
-                        t.c,
-                        soil.friction_angle_rad,
-                        gamma,
-                    );
-                    acc[6] += weight * rb * lateral::bulldozing_lever_m(r, h, theta);
+                    let rb = hegedus_bulldozing::per_width_with_n_per_m(d, h, t.c, gamma);
+                    acc[6] += weight * rb * lateral::bulldozing_lever_with_cos_m(r, h, c);
                 }
             }
         };

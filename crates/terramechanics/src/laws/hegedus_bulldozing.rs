@@ -12,12 +12,29 @@ pub fn hegedus_per_width_n_per_m(
     friction_angle_rad: f64,
     weight_density_n_per_m3: f64,
 ) -> f64 {
-    let h = depth_m.max(0.0);
+    let d = coefficients(friction_angle_rad);
+    per_width_with_n_per_m(d, depth_m, cohesion_pa, weight_density_n_per_m3)
+}
+
+/// `(D1, D2)` of [`hegedus_per_width_n_per_m`] for friction angle `φ`: a soil's constants, so a
+/// quadrature along the rim takes them once.
+pub fn coefficients(friction_angle_rad: f64) -> (f64, f64) {
     let phi = friction_angle_rad;
     let x = FRAC_PI_4 - phi / 2.0;
     let cot_x = 1.0 / x.tan();
     let d1 = cot_x + (x + phi).tan();
     let d2 = cot_x + cot_x * cot_x * phi.tan();
+    (d1, d2)
+}
+
+/// [`hegedus_per_width_n_per_m`] with its [`coefficients`] `(D1, D2)` given.
+pub fn per_width_with_n_per_m(
+    (d1, d2): (f64, f64),
+    depth_m: f64,
+    cohesion_pa: f64,
+    weight_density_n_per_m3: f64,
+) -> f64 {
+    let h = depth_m.max(0.0);
     d1 * (cohesion_pa * h + d2 * weight_density_n_per_m3 * h * h / 2.0)
 }
 

@@ -31,7 +31,12 @@ pub fn shear_displacement_m(
 
 /// The lever `r − h cos θ` [m] of the side-bulldozing force at rim angle `θ` (Ishigami et al. 2007).
 pub fn bulldozing_lever_m(radius_m: f64, depth_m: f64, theta_rad: f64) -> f64 {
-    radius_m - depth_m * theta_rad.cos()
+    bulldozing_lever_with_cos_m(radius_m, depth_m, theta_rad.cos())
+}
+
+/// [`bulldozing_lever_m`] with `cos θ` given (a quadrature node's, which it has already).
+pub fn bulldozing_lever_with_cos_m(radius_m: f64, depth_m: f64, cos_theta: f64) -> f64 {
+    radius_m - depth_m * cos_theta
 }
 
 #[cfg(test)]
