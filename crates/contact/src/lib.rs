@@ -33,6 +33,7 @@ pub mod contact_frame;
 pub mod environment;
 mod error;
 pub mod interaction;
+mod located_key;
 pub mod rock_field;
 mod sampling;
 pub mod section;

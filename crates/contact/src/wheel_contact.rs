@@ -37,12 +37,13 @@ use crate::contact_damper;
 use crate::contact_frame::{ContactKinematics, contact_kinematics};
 use crate::error::ContactError;
 use crate::interaction::{InteractionModel, InteractionOutput};
+use crate::located_key::LocatedKey;
 use crate::sampling::{Reading, push_signals_or_nan, sample_readings, stored_energy_or_nan};
 use crate::tracked_coords::{self, COORD_STATES};
 use nalgebra::{DVector, Vector3};
 use roverdyn_geometry::contact::{
     ContactCoords, ContactSolution, InitialContactOptions, ProjectionOptions, TrackingMethod,
-    contact_rate, initial_contact, project, sphere_contact,
+    contact_rate, foot_in_closed_form, initial_contact, project, sphere_contact,
 };
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::{GeometryError, Surface};
@@ -123,6 +124,20 @@ struct Located {
     coords: ContactCoords,
     kinematics: ContactKinematics,
     input: ContactInput,
+    /// How the closest pair depended on the warm start.
+    warm: WarmUse,
+}
+
+/// How a located pair depended on its warm start, and so which warm start may reuse it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum WarmUse {
+    /// Not at all (a closed form, or tracked coordinates): any warm start.
+    Unread,
+    /// Read, but the answer is settled: from the warm start it writes (itself) the same
+    /// answer comes back ([`sphere_contact`]).
+    Settled,
+    /// Read: only the same warm start.
+    Read,
 }
 
 /// A wheel's contacts with its environment, as a [`Component`] at the wheel body's port.
@@ -144,6 +159,15 @@ pub struct WheelContact {
     readings: Vec<PairReading>,
     /// Scratch for the after-step's located pairs and sinkages, so the step does not allocate.
     located: Vec<(Located, Option<f64>)>,
+    /// Each pair as the after-step stage located it, with the bits it was located from: the
+    /// next evaluation at that same state (the next step's first) adopts it.
+    adopted: Vec<Option<(LocatedKey, Located)>>,
+    /// How many times a pair's contact geometry was solved in evaluations and after-steps
+    /// (adoptions and broadphase skips not counted).
+    solves: u64,
+    /// Whether an evaluation adopts what the after-step stage located (on by default; off
+    /// solves every evaluation's geometry, for comparison).
+    adoption: bool,
     projection: ProjectionOptions,
     search: InitialContactOptions,
     /// The radius of a sphere about the wheel centre that holds the wheel \[m\].
@@ -238,6 +262,9 @@ impl WheelContact {
             error: None,
             readings: Vec::new(),
             located: Vec::new(),
+            adopted: Vec::new(),
+            solves: 0,
+            adoption: true,
             projection: ProjectionOptions::default(),
             search: InitialContactOptions::default(),
         })
@@ -336,6 +363,15 @@ impl WheelContact {
         self
     }
 
+    /// Turns on (the default) or off the adoption, by a rate evaluation, of the pairs the
+    /// after-step stage located at exactly the evaluation's inputs. Either way the numbers are
+    /// the same bit for bit: locating a pair is a pure function of the inputs its key holds
+    /// ([`crate::located_key`]).
+    pub fn set_adoption(&mut self, on: bool) -> &mut Self {
+        self.adoption = on;
+        self
+    }
+
     /// Whether the pair is surely separated at the wheel pose `x_ws`: E is bounded, its
     /// bounding sphere and the wheel's are more than [`BROADPHASE_MARGIN_M`] apart, and the
     /// pair's contact coordinates are not states (projection tracking, whose closest pair is a
@@ -400,8 +436,10 @@ impl WheelContact {
         Ok(())
     }
 
-    /// Assigns each pair its spring and coordinate state blocks and its warm-start block.
+    /// Assigns each pair its spring and coordinate state blocks and its warm-start block; what
+    /// was located under the old layout is dropped.
     fn layout_states(&mut self) {
+        self.adopted = vec![None; self.pairs.len()];
         let mut next = 0;
         for (k, p) in self.pairs.iter_mut().enumerate() {
             p.warm_offset = k * COORD_STATES;
@@ -470,26 +508,35 @@ impl WheelContact {
         Ok(())
     }
 
+    /// The closest pair at `x_es`, and how it depended on the warm start in `discrete`.
     fn closest_pair(
         &self,
         p: &Pair,
         x_es: &Pose,
         discrete: &[f64],
-    ) -> Result<ContactSolution, GeometryError> {
+    ) -> Result<(ContactSolution, WarmUse), GeometryError> {
         let warm = tracked_coords::read(&discrete[p.warm_offset..p.warm_offset + COORD_STATES]);
         // A sphere wheel's closest pair is its centre's projection (in closed form on a plane):
         // the projection's answer at a fraction of the cost.
         let warm_uv1 = warm.map(|w| w.uv1);
-        if let Some(Ok(solved)) =
+        if let Some(Ok((solved, settled))) =
             sphere_contact(&p.surface, &self.wheel, x_es, warm_uv1, &self.projection)
         {
-            return Ok(solved);
+            let warm_use = if foot_in_closed_form(&p.surface) {
+                WarmUse::Unread
+            } else if settled {
+                WarmUse::Settled
+            } else {
+                WarmUse::Read
+            };
+            return Ok((solved, warm_use));
         }
+        // From here on the path taken depends on the warm start, if only on its absence.
         let global = || initial_contact(&*p.surface, &self.wheel, x_es, &self.search);
         // Before the first accepted step the closest pair at the initial pose is the warm
         // start: the global search costs milliseconds, a projection microseconds.
         let Some(w) = warm else {
-            return global();
+            return global().map(|s| (s, WarmUse::Read));
         };
         match project(
             &*p.surface,
@@ -499,11 +546,53 @@ impl WheelContact {
             w.uv2,
             &self.projection,
         ) {
-            Ok(s) => Ok(s),
+            Ok(s) => Ok((s, WarmUse::Read)),
             // A lost track (a jump across a ridge, a parameter at its domain edge) falls back
             // to the global search, which is again a function of the pose alone.
-            Err(_) => global(),
+            Err(_) => global().map(|s| (s, WarmUse::Read)),
         }
+    }
+
+    /// The key of pair `p` located at `(x_ws, v_wb_w)` from `states`, with the warm start in
+    /// `states` if `warm_read`.
+    fn located_key(
+        &self,
+        p: &Pair,
+        x_ws: &Pose,
+        v_wb_w: &Twist,
+        states: ComponentStates<'_>,
+        warm_read: bool,
+    ) -> LocatedKey {
+        let w = p.warm_offset;
+        LocatedKey::new(
+            x_ws,
+            v_wb_w,
+            warm_read.then(|| &states.discrete[w..w + COORD_STATES]),
+            p.coords_offset
+                .map(|o| &states.continuous[o..o + COORD_STATES]),
+        )
+    }
+
+    /// Pair `k` (`p`) as the after-step stage located it, if that was from exactly these
+    /// inputs.
+    fn adopted_pair(
+        &self,
+        k: usize,
+        p: &Pair,
+        x_ws: &Pose,
+        v_wb_w: &Twist,
+        states: ComponentStates<'_>,
+    ) -> Option<Located> {
+        let (key, at) = self.adopted[k].as_ref().filter(|_| self.adoption)?;
+        let warm_read = at.warm != WarmUse::Unread;
+        (self.located_key(p, x_ws, v_wb_w, states, warm_read) == *key).then_some(*at)
+    }
+
+    /// How many times a pair's contact geometry has been solved in rate evaluations, samples
+    /// and after-steps; a pair adopted from the after-step stage, or skipped by the broadphase,
+    /// is not counted.
+    pub fn geometry_solves(&self) -> u64 {
+        self.solves
     }
 
     /// Where the pair touches and how the wheel moves there: the contact coordinates, the
@@ -525,15 +614,15 @@ impl WheelContact {
             .and_then(|o| tracked_coords::read(&states.continuous[o..o + COORD_STATES]));
         // The environment's outward normal and Gauss x axis at its point: a projection has just
         // computed them (its solution's frame 1); tracked coordinates need them evaluated.
-        let (coords, env_frame) = match tracked {
+        let (coords, env_frame, warm) = match tracked {
             Some(c) => {
                 let g1 = roverdyn_geometry::LocalGeometry::outward(&*p.surface, c.uv1[0], c.uv1[1])
                     .map_err(geo)?;
-                (c, g1.frame)
+                (c, g1.frame, WarmUse::Unread)
             }
             None => {
-                let s = self.closest_pair(p, &x_es, states.discrete).map_err(geo)?;
-                (s.coords, *s.frame1.rotation.matrix())
+                let (s, warm) = self.closest_pair(p, &x_es, states.discrete).map_err(geo)?;
+                (s.coords, *s.frame1.rotation.matrix(), warm)
             }
         };
         let wheel_point_s = self.wheel.point(coords.uv2[0], coords.uv2[1]);
@@ -564,6 +653,7 @@ impl WheelContact {
             coords,
             kinematics: kin,
             input,
+            warm,
         })
     }
 
@@ -584,6 +674,7 @@ impl WheelContact {
             coords,
             kinematics: kin,
             input,
+            ..
         } = located;
         let y = spring_extensions(p, states);
         let memory = match (&p.memory, &states.terrain.ruts) {
@@ -756,12 +847,20 @@ impl WheelContact {
         readings.clear();
         let mut total = Wrench::zero();
         let mut stored_power = 0.0;
-        for p in &self.pairs {
+        let mut solves = 0;
+        for (k, p) in self.pairs.iter().enumerate() {
             let (wrench_w, interaction) = if reach == Reach::Near && self.out_of_reach(p, &x_ws) {
                 // +0 and −0 wrenches add alike to a sum that starts at +0.
                 (Wrench::zero(), self.separated(p, states))
             } else {
-                match self.read_pair(p, &x_ws, &v_wb_w, states) {
+                let located = match self.adopted_pair(k, p, &x_ws, &v_wb_w, states) {
+                    Some(at) => Ok(at),
+                    None => {
+                        solves += 1;
+                        self.locate_pair(p, &x_ws, &v_wb_w, states)
+                    }
+                };
+                match located.map(|at| self.interact(p, at, states)) {
                     Ok(r) => {
                         if r.in_contact && efforts.dampers_requested() {
                             let y = spring_extensions(p, states);
@@ -773,6 +872,7 @@ impl WheelContact {
                     }
                     Err(e) => {
                         self.readings = readings;
+                        self.solves += solves;
                         return Err(self.poison(&e, rates, efforts));
                     }
                 }
@@ -785,6 +885,7 @@ impl WheelContact {
             }
         }
         self.readings = readings;
+        self.solves += solves;
         // The 1-junction at the wheel port: the pairs' wrenches add (seed §4).
         efforts.wrenches.push(ExternalWrench {
             port: self.port,
@@ -941,12 +1042,21 @@ impl Component for WheelContact {
         // Only a pair that marks a terrain memory needs the model's answer (its sinkage); the
         // others need where they touch and the spring input.
         let mut located = std::mem::take(&mut self.located);
+        let mut adopted = std::mem::take(&mut self.adopted);
         located.clear();
-        for p in &self.pairs {
+        self.solves += self.pairs.len() as u64;
+        for (p, slot) in self.pairs.iter().zip(adopted.iter_mut()) {
             let Ok(at) = self.locate_pair(p, &x_ws, &v_wb_w, states.as_ref()) else {
+                adopted.fill(None);
                 self.located = located;
+                self.adopted = adopted;
                 return f64::NAN;
             };
+            // Keyed by the state before this update; a settled pair's warm start is the one
+            // written below (see there).
+            let warm_read = at.warm == WarmUse::Read;
+            let key = self.located_key(p, &x_ws, &v_wb_w, states.as_ref(), warm_read);
+            *slot = Some((key, at));
             let sinkage = p.memory.as_ref().and_then(|_| {
                 let r = self.interact(p, at, states.as_ref());
                 r.in_contact.then_some(r.interaction.output.sinkage_m)
@@ -960,9 +1070,17 @@ impl Component for WheelContact {
             ..
         } = states;
         let mut released = 0.0;
-        for (p, (r, sinkage)) in self.pairs.iter().zip(&located) {
+        for ((p, (r, sinkage)), slot) in self.pairs.iter().zip(&located).zip(adopted.iter_mut()) {
             let warm = &mut discrete[p.warm_offset..p.warm_offset + COORD_STATES];
             tracked_coords::write(&r.coords, warm);
+            if r.warm == WarmUse::Settled
+                && let Some((key, _)) = slot
+            {
+                // Located again from the warm start just written, the pair would be found
+                // where it is: the next evaluation adopts it under that warm start. A pair
+                // that read it otherwise is adopted only under the old one (a wheel at rest).
+                *key = key.with_warm(warm);
+            }
             if let (Some(u), Some(map)) = (&p.memory, terrain.ruts.as_mut()) {
                 // The accepted sinkage marks the cells under the contact; leaving cells commits
                 // them (no stored energy changes: see `terrain_state`).
@@ -982,6 +1100,7 @@ impl Component for WheelContact {
             }
         }
         self.located = located;
+        self.adopted = adopted;
         released
     }
 

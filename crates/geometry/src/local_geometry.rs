@@ -72,6 +72,21 @@ impl LocalGeometry {
         Self::compute(s, u, v, s.orientation() == Orientation::Inward)
     }
 
+    /// Whether [`LocalGeometry::outward`] at this geometry's own parameters would return it
+    /// again, bit for bit: each parameter normalizes to itself (a periodic one's wrap may move
+    /// its last bit), and the geometry is the outward one.
+    pub fn outward_again<S: Surface + ?Sized>(&self, s: &S) -> bool {
+        let dom = s.domain();
+        let keeps = |range: &crate::ParamRange, x: f64| {
+            range
+                .normalize(x, "", "")
+                .is_ok_and(|y| y.to_bits() == x.to_bits())
+        };
+        self.swapped == (s.orientation() == Orientation::Inward)
+            && keeps(&dom.u, self.uv[0])
+            && keeps(&dom.v, self.uv[1])
+    }
+
     fn compute<S: Surface + ?Sized>(
         s: &S,
         u: f64,

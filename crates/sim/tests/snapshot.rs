@@ -111,6 +111,54 @@ fn a_rover_on_sand_with_ruts_resumes_bit_identically_from_a_snapshot() {
     assert_tail_identical(&whole, &tail);
 }
 
+/// The run to `t_mid`, snapshotted, run on to the end, then restored in the same simulation
+/// and run to the end again: its components then hold what their after-step stage located at
+/// the end, a state the restored run never has. Returns the samples of the second run.
+fn rewound(s: &Scenario, duration_s: f64, t_mid: f64) -> TimeSeries {
+    let mut sim = Simulation::new(
+        &s.model,
+        s.components().unwrap(),
+        &s.initial_state,
+        &settings(s, duration_s),
+    )
+    .unwrap();
+    let mut ignore = SeriesRecorder::default();
+    sim.run_until(t_mid, &mut [&mut ignore], &mut |_| {})
+        .unwrap();
+    let snapshot = sim.snapshot();
+    sim.run_until(f64::INFINITY, &mut [&mut ignore], &mut |_| {})
+        .unwrap();
+    sim.restore(&snapshot);
+    let mut series = SeriesRecorder::default();
+    sim.run(&mut [&mut series], &mut |_| {}).unwrap();
+    // The simulation began its recorders in its first run, so this one was never told the
+    // columns; its rows are the simulation's columns.
+    let mut tail = series.into_series();
+    tail.columns = sim.columns().to_vec();
+    tail
+}
+
+#[test]
+fn a_rover_rewound_in_its_own_simulation_adopts_no_stale_contact_geometry() {
+    // The peer's six sphere wheels under semi-implicit Euler, whose every step's evaluation
+    // adopts the after-step's contact geometry: on its flat ground (closed form, keyed by
+    // the wheel poses and twists) and on a corrugation (Newton, keyed by the warm start too).
+    let sampled = |t: String| t.replace("sample_interval_s = 0.1", "sample_interval_s = 0.01");
+    let corrugated = |t: String| {
+        sampled(t).replace(
+            "kind = \"plane\"\nheight_m = 0.0\n",
+            "kind = \"sinusoid\"\namplitude_m = 0.02\nwavelength_m = 0.7\nazimuth_deg = 20.0\n",
+        )
+    };
+    for s in [
+        example("peer/type_e_like_flat.toml", sampled),
+        example("peer/type_e_like_flat.toml", corrugated),
+    ] {
+        let whole = uninterrupted(&s, 0.5);
+        assert_tail_identical(&whole, &rewound(&s, 0.5, 0.2));
+    }
+}
+
 #[test]
 fn an_adaptive_run_resumes_bit_identically_from_a_snapshot() {
     // Dormand–Prince carries its step proposal and first stage between steps.

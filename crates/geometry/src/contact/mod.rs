@@ -32,6 +32,6 @@ pub use closest_point::{ProjectionOptions, project};
 pub use initial_contact::{InitialContactOptions, initial_contact};
 pub use kinematics::{ContactRate, contact_rate, pose_from_coords};
 pub use pair::{ContactCoords, ContactSolution, relative_curvature_min};
-pub use point_foot::{Foot, cold_start, point_foot};
+pub use point_foot::{Foot, cold_start, foot_in_closed_form, point_foot};
 pub use sphere_contact::sphere_contact;
 pub use wheel_contacts::{ActiveContact, Environment, TrackingMethod, WheelContacts};

@@ -63,6 +63,16 @@ impl PairGeometry {
         uv2: [f64; 2],
     ) -> Result<Self, GeometryError> {
         let g1 = LocalGeometry::outward(s1, uv1[0], uv1[1])?;
+        Self::with_g1(g1, s2, x_12, uv2)
+    }
+
+    /// The pair with surface 1's outward geometry `g1` already evaluated.
+    pub fn with_g1<S2: Surface + ?Sized>(
+        g1: LocalGeometry,
+        s2: &S2,
+        x_12: &Pose,
+        uv2: [f64; 2],
+    ) -> Result<Self, GeometryError> {
         let g2 = transformed(&LocalGeometry::outward(s2, uv2[0], uv2[1])?, x_12);
         Ok(PairGeometry { g1, g2 })
     }

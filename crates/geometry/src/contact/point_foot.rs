@@ -51,7 +51,7 @@ pub fn point_foot(
         EnvironmentSurface::InclinedPlane(p) => Some(plane(inclined_gradient(p))),
         _ => {
             let start = warm_uv.unwrap_or_else(|| cold_start(env, c));
-            let g = foot_by_newton(env, c, start, opts)?;
+            let (g, _) = foot_by_newton(env, c, start, opts)?;
             Some(Foot {
                 uv: g.uv,
                 point: g.p,
@@ -60,6 +60,15 @@ pub fn point_foot(
             })
         }
     }
+}
+
+/// Whether the foot on `env` is in closed form (planes), so that neither it nor a sphere wheel's
+/// closest pair ([`super::sphere_contact`]) depends on the warm start.
+pub fn foot_in_closed_form(env: &EnvironmentSurface) -> bool {
+    matches!(
+        env,
+        EnvironmentSurface::Plane(_) | EnvironmentSurface::InclinedPlane(_)
+    )
 }
 
 /// A start for Newton from nothing but the point: a height field's parameters are (x, y), so
@@ -95,42 +104,85 @@ pub(super) fn plane_foot(
 /// system with the sphere's centre in place of its surface point, so its Jacobian (from the
 /// same AD frame derivatives) is `∂ₖx₁·D − x₁·∂ₖg₁`, `∂ₖy₁·D − y₁·∂ₖg₁`. Steps are limited to
 /// `max_step_m` and convergence is the projection's step tolerance. Returns the local geometry
-/// at the foot.
+/// at the foot, and whether it is settled: Newton started from the foot's own parameters
+/// would return this same geometry, bit for bit (so a caller whose next warm start is the foot
+/// may keep the answer).
 pub(super) fn foot_by_newton(
     env: &EnvironmentSurface,
     c: Vector3<f64>,
     uv1: [f64; 2],
     opts: &ProjectionOptions,
-) -> Option<LocalGeometry> {
+) -> Option<(LocalGeometry, bool)> {
     let mut uv = uv1;
     for _ in 0..opts.max_iterations {
         let g = LocalGeometry::outward(env, uv[0], uv[1]).ok()?;
-        let d = c - g.p;
-        let (x, y) = (g.x_axis(), g.y_axis());
-        let r = Vector2::new(x.dot(&d), y.dot(&d));
-        let j = Matrix2::new(
-            g.dx[0].dot(&d) - x.dot(&g.tangent[0]),
-            g.dx[1].dot(&d) - x.dot(&g.tangent[1]),
-            g.dy[0].dot(&d) - y.dot(&g.tangent[0]),
-            g.dy[1].dot(&d) - y.dot(&g.tangent[1]),
-        );
-        let step = j.lu().solve(&(-r))?;
-        let len = (g.tangent[0] * step[0] + g.tangent[1] * step[1]).norm();
-        if !len.is_finite() {
-            return None;
-        }
-        let scale = if len > opts.max_step_m {
-            opts.max_step_m / len
-        } else {
-            1.0
-        };
-        let ds = g.to_uv(step * scale);
-        uv = [uv[0] + ds[0], uv[1] + ds[1]];
+        let (next, len) = foot_step(c, uv, &g, opts)?;
         if len < opts.step_tolerance_m {
-            return LocalGeometry::outward(env, uv[0], uv[1]).ok();
+            if same_bits(next, uv) {
+                // The last step moved no parameter: the geometry there is this one, and from
+                // its own parameters (these, unless a periodic one wrapped) Newton stops here.
+                let settled = if same_bits(uv, g.uv) {
+                    g.outward_again(env)
+                } else {
+                    settled(env, c, &g, opts)
+                };
+                return Some((g, settled));
+            }
+            let at = LocalGeometry::outward(env, next[0], next[1]).ok()?;
+            return Some((at, settled(env, c, &at, opts)));
         }
+        uv = next;
     }
     None
+}
+
+/// One Newton step of the foot from the parameters `uv`, whose geometry is `g`: the next
+/// parameters and the step's physical length before the `max_step_m` limit. `None` for a
+/// singular Jacobian or a non-finite step.
+fn foot_step(
+    c: Vector3<f64>,
+    uv: [f64; 2],
+    g: &LocalGeometry,
+    opts: &ProjectionOptions,
+) -> Option<([f64; 2], f64)> {
+    let d = c - g.p;
+    let (x, y) = (g.x_axis(), g.y_axis());
+    let r = Vector2::new(x.dot(&d), y.dot(&d));
+    let j = Matrix2::new(
+        g.dx[0].dot(&d) - x.dot(&g.tangent[0]),
+        g.dx[1].dot(&d) - x.dot(&g.tangent[1]),
+        g.dy[0].dot(&d) - y.dot(&g.tangent[0]),
+        g.dy[1].dot(&d) - y.dot(&g.tangent[1]),
+    );
+    let step = j.lu().solve(&(-r))?;
+    let len = (g.tangent[0] * step[0] + g.tangent[1] * step[1]).norm();
+    if !len.is_finite() {
+        return None;
+    }
+    let scale = if len > opts.max_step_m {
+        opts.max_step_m / len
+    } else {
+        1.0
+    };
+    let ds = g.to_uv(step * scale);
+    Some(([uv[0] + ds[0], uv[1] + ds[1]], len))
+}
+
+/// Whether Newton from the parameters of `g`, the geometry at a foot, stops there at once:
+/// the geometry it evaluates first is `g`, and its step is below tolerance and moves no bit.
+fn settled(
+    env: &EnvironmentSurface,
+    c: Vector3<f64>,
+    g: &LocalGeometry,
+    opts: &ProjectionOptions,
+) -> bool {
+    g.outward_again(env)
+        && foot_step(c, g.uv, g, opts)
+            .is_some_and(|(next, len)| len < opts.step_tolerance_m && same_bits(next, g.uv))
+}
+
+fn same_bits(a: [f64; 2], b: [f64; 2]) -> bool {
+    a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()
 }
 
 /// `(h0, ∂h/∂x, ∂h/∂y)` of an inclined plane.

@@ -26,21 +26,34 @@ const POLE_SIN: f64 = 0.999;
 /// on the environment's parameters from `warm_uv1` on other surfaces. `None` (leave it to the
 /// general search) for a wheel that is not a sphere, a surface with no warm start, a Newton
 /// that does not converge, or a sphere point near a pole of its latitude-longitude parameters.
+///
+/// With the solution comes whether it is settled: from a warm start at its own environment
+/// parameters this function returns it again, bit for bit (always on planes, whose foot does
+/// not read the warm start; on other surfaces when Newton's last step moved no bit).
 pub fn sphere_contact(
     env: &EnvironmentSurface,
     wheel: &WheelSurface,
     x_12: &Pose,
     warm_uv1: Option<[f64; 2]>,
     opts: &ProjectionOptions,
-) -> Option<Result<ContactSolution, GeometryError>> {
+) -> Option<Result<(ContactSolution, bool), GeometryError>> {
     let WheelSurface::Sphere(_) = wheel else {
         return None;
     };
     let c = x_12.translation;
-    let (uv1, normal) = match env {
-        EnvironmentSurface::Plane(p) => plane_foot(c, (p.height_m, 0.0, 0.0)),
-        EnvironmentSurface::InclinedPlane(p) => plane_foot(c, inclined_gradient(p)),
-        _ => foot_by_newton(env, c, warm_uv1?, opts).map(|g| (g.uv, g.normal()))?,
+    let (uv1, normal, foot, settled) = match env {
+        EnvironmentSurface::Plane(p) => {
+            let (uv, n) = plane_foot(c, (p.height_m, 0.0, 0.0));
+            (uv, n, None, true)
+        }
+        EnvironmentSurface::InclinedPlane(p) => {
+            let (uv, n) = plane_foot(c, inclined_gradient(p));
+            (uv, n, None, true)
+        }
+        _ => {
+            let (g, settled) = foot_by_newton(env, c, warm_uv1?, opts)?;
+            (g.uv, g.normal(), Some(g), settled)
+        }
     };
     // The sphere point facing the environment, in the sphere's frame: r (cos θ cos φ,
     // cos θ sin φ, sin θ) along −z₁.
@@ -54,12 +67,18 @@ pub fn sphere_contact(
         (EnvironmentSurface::Plane(p), WheelSurface::Sphere(s)) => {
             sphere_on_plane(p, s, x_12, uv1, [theta, phi])
         }
-        _ => PairGeometry::eval(env, wheel, x_12, uv1, [theta, phi]).map(|pg| solution(&pg, 0)),
+        // The foot's geometry is the environment's at uv1, unless a periodic parameter wraps
+        // differently when evaluated again.
+        _ => match foot.filter(|g| g.outward_again(env)) {
+            Some(g) => PairGeometry::with_g1(g, wheel, x_12, [theta, phi]),
+            None => PairGeometry::eval(env, wheel, x_12, uv1, [theta, phi]),
+        }
+        .map(|pg| solution(&pg, 0)),
     };
     // As the projection does: a pair whose relative curvature is not positive (a pit tighter
     // than the wheel) is not a locally unique closest pair; the general search decides.
     match sol {
-        Ok(s) if s.relative_curvature_min > 0.0 => Some(Ok(s)),
+        Ok(s) if s.relative_curvature_min > 0.0 => Some(Ok((s, settled))),
         Ok(_) => None,
         Err(e) => Some(Err(e)),
     }
@@ -108,7 +127,8 @@ mod tests {
             for x in poses() {
                 let a = sphere_contact(&env, &wheel, &x, None, &ProjectionOptions::default())
                     .unwrap()
-                    .unwrap();
+                    .unwrap()
+                    .0;
                 let uv1 = [a.coords.uv1[0] + 0.05, a.coords.uv1[1] - 0.05];
                 let uv2 = [a.coords.uv2[0] + 0.2, a.coords.uv2[1] - 0.2];
                 let b = project(&env, &wheel, &x, uv1, uv2, &ProjectionOptions::default()).unwrap();
@@ -136,6 +156,33 @@ mod tests {
     }
 
     #[test]
+    fn on_planes_the_warm_start_changes_no_bit() {
+        // What lets a caller reuse a plane's answer across warm starts (`foot_in_closed_form`).
+        let wheel = WheelSurface::Sphere(Sphere { radius_m: 0.2 });
+        let opts = ProjectionOptions::default();
+        for env in terrains() {
+            assert!(crate::contact::foot_in_closed_form(&env));
+            for x in poses() {
+                let cold = sphere_contact(&env, &wheel, &x, None, &opts)
+                    .unwrap()
+                    .unwrap();
+                assert!(cold.1, "a plane's answer is always settled");
+                for warm in [[0.0, 0.0], [3.0, -2.0], [x.translation.x, x.translation.y]] {
+                    let warmed = sphere_contact(&env, &wheel, &x, Some(warm), &opts);
+                    assert_eq!(warmed.unwrap().unwrap(), cold, "{env:?} from {warm:?}");
+                }
+            }
+        }
+        let hills = EnvironmentSurface::Sinusoid(crate::terrain::Sinusoid {
+            amplitude_m: 0.01,
+            wavelength_m: 1.0,
+            azimuth_rad: 0.0,
+            phase_rad: 0.0,
+        });
+        assert!(!crate::contact::foot_in_closed_form(&hills));
+    }
+
+    #[test]
     fn the_distance_is_the_centre_height_less_the_radius() {
         // Analytic: a sphere of radius r centred h above a horizontal plane is h − r from it.
         let wheel = WheelSurface::Sphere(Sphere { radius_m: 0.2 });
@@ -143,7 +190,8 @@ mod tests {
         for x in poses() {
             let a = sphere_contact(&env, &wheel, &x, None, &ProjectionOptions::default())
                 .unwrap()
-                .unwrap();
+                .unwrap()
+                .0;
             assert!((a.coords.distance_m - (x.translation.z - 0.2)).abs() < 1e-14);
         }
     }
@@ -203,7 +251,8 @@ mod tests {
                 let warm = [x.translation.x + 0.03, x.translation.y - 0.03];
                 let a = sphere_contact(&env, &wheel, &x, Some(warm), &opts)
                     .unwrap()
-                    .unwrap();
+                    .unwrap()
+                    .0;
                 // The general Newton from the same warm start (and the sphere 0.1 rad off).
                 let uv2 = [a.coords.uv2[0] + 0.1, a.coords.uv2[1] - 0.1];
                 let b = project(&env, &wheel, &x, warm, uv2, &opts).unwrap();
@@ -217,6 +266,77 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The curved terrains of the Newton tests, with a Gaussian-hill field.
+    fn curved() -> [EnvironmentSurface; 2] {
+        [
+            EnvironmentSurface::Sinusoid(crate::terrain::Sinusoid {
+                amplitude_m: 0.05,
+                wavelength_m: 1.3,
+                azimuth_rad: 0.4,
+                phase_rad: 0.2,
+            }),
+            EnvironmentSurface::GaussianHills(crate::terrain::GaussianHills {
+                base_m: 0.0,
+                hills: vec![crate::terrain::GaussianHill {
+                    centre_m: [0.2, -0.1],
+                    height_m: 0.08,
+                    sigma_m: 0.4,
+                }],
+            }),
+        ]
+    }
+
+    #[test]
+    fn the_record_is_the_one_built_from_scratch_at_its_parameters() {
+        // The foot's geometry is reused for the record: the same bits as evaluating both
+        // surfaces again at the solution's parameters.
+        let wheel = WheelSurface::Sphere(Sphere { radius_m: 0.2 });
+        let opts = ProjectionOptions::default();
+        for env in curved() {
+            for x in poses() {
+                let warm = [x.translation.x + 0.03, x.translation.y - 0.03];
+                let (a, _) = sphere_contact(&env, &wheel, &x, Some(warm), &opts)
+                    .unwrap()
+                    .unwrap();
+                let pg = PairGeometry::eval(&env, &wheel, &x, a.coords.uv1, a.coords.uv2);
+                assert_eq!(solution(&pg.unwrap(), 0), a, "{env:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_settled_answer_comes_back_bit_for_bit_from_its_own_parameters() {
+        // From a warm start 3 cm off, then again from each answer's parameters: a settled
+        // answer must be returned unchanged; most converged answers are settled (Newton's
+        // step there is far below the parameters' last bit).
+        let wheel = WheelSurface::Sphere(Sphere { radius_m: 0.2 });
+        let opts = ProjectionOptions::default();
+        let (mut settled, mut total) = (0, 0);
+        for env in curved() {
+            for x in poses() {
+                let warm = [x.translation.x + 0.03, x.translation.y - 0.03];
+                let mut answer = sphere_contact(&env, &wheel, &x, Some(warm), &opts)
+                    .unwrap()
+                    .unwrap();
+                for _ in 0..3 {
+                    let again = sphere_contact(&env, &wheel, &x, Some(answer.0.coords.uv1), &opts)
+                        .unwrap()
+                        .unwrap();
+                    total += 1;
+                    if answer.1 {
+                        settled += 1;
+                        assert_eq!(again, answer, "{env:?} at {x:?}");
+                    }
+                    answer = again;
+                }
+            }
+        }
+        assert!(
+            settled * 2 > total,
+            "only {settled} of {total} answers settled"
+        );
     }
 
     /// A pit tighter than the wheel (bottom curvature |H|/σ² = 10 /m against the wheel's

@@ -1,0 +1,117 @@
+//! Which inputs a pair's located contact (closest pair, contact frame, relative twist) was
+//! computed from, so that the next rate evaluation at the accepted state adopts the after-step
+//! stage's answer instead of solving the same geometry again.
+//!
+//! Locating a pair is a pure function of the wheel's pose and twist, of the pair's warm start
+//! (when the closest pair reads it) and of its tracked coordinates (with kinematics tracking),
+//! besides the pair's fixed surfaces and options. The key holds the bits of exactly those
+//! inputs: it matches only an evaluation that would compute the same numbers, whatever state
+//! the simulation was restored to in between. Comparing bits, not values, keeps `−0` apart
+//! from `+0` (a function may tell them apart) and lets equal NaNs match, which is safe for a
+//! pure function of the bits.
+
+use crate::tracked_coords::COORD_STATES;
+use roverdyn_spatial::{Pose, Twist};
+
+/// The bits of the inputs one pair was located from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct LocatedKey {
+    pose: [u64; 12],
+    twist: [u64; 6],
+    /// The warm-start block, if the closest pair depended on it.
+    warm: Option<[u64; COORD_STATES]>,
+    /// The tracked-coordinate block, with kinematics tracking.
+    tracked: Option<[u64; COORD_STATES]>,
+}
+
+fn bits<const N: usize>(values: impl IntoIterator<Item = f64>) -> [u64; N] {
+    let mut out = [0; N];
+    for (o, v) in out.iter_mut().zip(values) {
+        *o = v.to_bits();
+    }
+    out
+}
+
+impl LocatedKey {
+    /// The key of a pair located at the wheel pose `x_ws` with twist `v_wb_w`, reading the
+    /// warm-start block `warm` and the tracked block `tracked` where given.
+    pub(crate) fn new(
+        x_ws: &Pose,
+        v_wb_w: &Twist,
+        warm: Option<&[f64]>,
+        tracked: Option<&[f64]>,
+    ) -> Self {
+        let r = x_ws.rotation.matrix();
+        Self {
+            pose: bits(r.iter().chain(x_ws.translation.iter()).copied()),
+            twist: bits(v_wb_w.0.iter().copied()),
+            warm: warm.map(|w| bits(w.iter().copied())),
+            tracked: tracked.map(|t| bits(t.iter().copied())),
+        }
+    }
+
+    /// The same key with the warm-start block `warm` instead.
+    pub(crate) fn with_warm(self, warm: &[f64]) -> Self {
+        Self {
+            warm: Some(bits(warm.iter().copied())),
+            ..self
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Rotation3, Vector3, Vector6};
+
+    #[test]
+    fn a_key_matches_only_the_same_bits_of_every_input() {
+        let pose = Pose::new(
+            Rotation3::from_euler_angles(0.1, -0.2, 0.3),
+            Vector3::new(1.0, 2.0, 0.14),
+        );
+        let twist = Twist(Vector6::new(0.0, 0.3, 0.0, 0.05, 0.0, -1e-3));
+        let warm = [0.5, -0.1, 0.2, 0.3, 0.0, 1e-3, 1.0];
+        let key = LocatedKey::new(&pose, &twist, Some(&warm), None);
+        assert_eq!(key, LocatedKey::new(&pose, &twist, Some(&warm), None));
+        let ulp = |x: f64| f64::from_bits(x.to_bits() + 1);
+        let mut moved = pose;
+        moved.translation.z = ulp(moved.translation.z);
+        assert_ne!(
+            key,
+            LocatedKey::new(&moved, &twist, Some(&warm), None),
+            "pose"
+        );
+        let mut turned = twist;
+        turned.0[5] = ulp(turned.0[5]);
+        assert_ne!(
+            key,
+            LocatedKey::new(&pose, &turned, Some(&warm), None),
+            "twist"
+        );
+        let mut warm2 = warm;
+        warm2[1] = ulp(warm2[1]);
+        assert_ne!(
+            key,
+            LocatedKey::new(&pose, &twist, Some(&warm2), None),
+            "warm"
+        );
+        assert_ne!(
+            key,
+            LocatedKey::new(&pose, &twist, None, None),
+            "warm unread"
+        );
+        assert_ne!(
+            key,
+            LocatedKey::new(&pose, &twist, Some(&warm), Some(&warm)),
+            "tracked"
+        );
+        let mut signed = twist;
+        signed.0[0] = -0.0;
+        assert_ne!(
+            key,
+            LocatedKey::new(&pose, &signed, Some(&warm), None),
+            "−0 vs +0"
+        );
+    }
+}
