@@ -50,6 +50,32 @@ impl LocatedKey {
         }
     }
 
+    /// Whether this is the key of a pair located at `(x_ws, v_wb_w)` reading `warm` and
+    /// `tracked` ([`LocatedKey::new`]'s arguments), compared in place.
+    pub(crate) fn matches(
+        &self,
+        x_ws: &Pose,
+        v_wb_w: &Twist,
+        warm: Option<&[f64]>,
+        tracked: Option<&[f64]>,
+    ) -> bool {
+        fn same(bits: &[u64], values: &[f64]) -> bool {
+            bits.len() == values.len() && bits.iter().zip(values).all(|(b, v)| *b == v.to_bits())
+        }
+        fn same_block(bits: &Option<[u64; COORD_STATES]>, values: Option<&[f64]>) -> bool {
+            match (bits, values) {
+                (Some(b), Some(v)) => same(b, v),
+                (None, None) => true,
+                _ => false,
+            }
+        }
+        same(&self.pose[9..], x_ws.translation.as_slice())
+            && same(&self.twist, v_wb_w.0.as_slice())
+            && same(&self.pose[..9], x_ws.rotation.matrix().as_slice())
+            && same_block(&self.warm, warm)
+            && same_block(&self.tracked, tracked)
+    }
+
     /// The same key with the warm-start block `warm` instead.
     pub(crate) fn with_warm(self, warm: &[f64]) -> Self {
         Self {
@@ -74,6 +100,7 @@ mod tests {
         let warm = [0.5, -0.1, 0.2, 0.3, 0.0, 1e-3, 1.0];
         let key = LocatedKey::new(&pose, &twist, Some(&warm), None);
         assert_eq!(key, LocatedKey::new(&pose, &twist, Some(&warm), None));
+        assert!(key.matches(&pose, &twist, Some(&warm), None));
         let ulp = |x: f64| f64::from_bits(x.to_bits() + 1);
         let mut moved = pose;
         moved.translation.z = ulp(moved.translation.z);

@@ -157,8 +157,8 @@ pub struct WheelContact {
     error: Option<String>,
     /// Scratch for the readings of one evaluation, so the rate evaluation does not allocate.
     readings: Vec<PairReading>,
-    /// Scratch for the after-step's located pairs and sinkages, so the step does not allocate.
-    located: Vec<(Located, Option<f64>)>,
+    /// Scratch for the after-step's sinkages, so the step does not allocate.
+    sinkages: Vec<Option<f64>>,
     /// Each pair as the after-step stage located it, with the bits it was located from: the
     /// next evaluation at that same state (the next step's first) adopts it.
     adopted: Vec<Option<(LocatedKey, Located)>>,
@@ -261,7 +261,7 @@ impl WheelContact {
             tracking: TrackingMethod::Projection,
             error: None,
             readings: Vec::new(),
-            located: Vec::new(),
+            sinkages: Vec::new(),
             adopted: Vec::new(),
             solves: 0,
             adoption: true,
@@ -553,23 +553,18 @@ impl WheelContact {
         }
     }
 
-    /// The key of pair `p` located at `(x_ws, v_wb_w)` from `states`, with the warm start in
-    /// `states` if `warm_read`.
-    fn located_key(
-        &self,
+    /// The blocks of `states` pair `p` is located from: its warm start if `warm_read`, and its
+    /// tracked coordinates with kinematics tracking.
+    fn key_blocks<'s>(
         p: &Pair,
-        x_ws: &Pose,
-        v_wb_w: &Twist,
-        states: ComponentStates<'_>,
+        states: &ComponentStates<'s>,
         warm_read: bool,
-    ) -> LocatedKey {
+    ) -> (Option<&'s [f64]>, Option<&'s [f64]>) {
         let w = p.warm_offset;
-        LocatedKey::new(
-            x_ws,
-            v_wb_w,
-            warm_read.then(|| &states.discrete[w..w + COORD_STATES]),
-            p.coords_offset
-                .map(|o| &states.continuous[o..o + COORD_STATES]),
+        let (discrete, continuous) = (states.discrete, states.continuous);
+        (
+            warm_read.then(|| &discrete[w..w + COORD_STATES]),
+            p.coords_offset.map(|o| &continuous[o..o + COORD_STATES]),
         )
     }
 
@@ -582,10 +577,10 @@ impl WheelContact {
         x_ws: &Pose,
         v_wb_w: &Twist,
         states: ComponentStates<'_>,
-    ) -> Option<Located> {
+    ) -> Option<&Located> {
         let (key, at) = self.adopted[k].as_ref().filter(|_| self.adoption)?;
-        let warm_read = at.warm != WarmUse::Unread;
-        (self.located_key(p, x_ws, v_wb_w, states, warm_read) == *key).then_some(*at)
+        let (warm, tracked) = Self::key_blocks(p, &states, at.warm != WarmUse::Unread);
+        key.matches(x_ws, v_wb_w, warm, tracked).then_some(at)
     }
 
     /// How many times a pair's contact geometry has been solved in rate evaluations, samples
@@ -665,17 +660,17 @@ impl WheelContact {
         states: ComponentStates<'_>,
     ) -> Result<PairReading, ContactError> {
         let located = self.locate_pair(p, x_ws, v_wb_w, states)?;
-        Ok(self.interact(p, located, states))
+        Ok(self.interact(p, &located, states))
     }
 
     /// The pair's interaction model at a located contact: its forces and the wrench they make.
-    fn interact(&self, p: &Pair, located: Located, states: ComponentStates<'_>) -> PairReading {
+    fn interact(&self, p: &Pair, located: &Located, states: ComponentStates<'_>) -> PairReading {
         let Located {
             coords,
             kinematics: kin,
             input,
             ..
-        } = located;
+        } = *located;
         let y = spring_extensions(p, states);
         let memory = match (&p.memory, &states.terrain.ruts) {
             (Some(u), Some(map)) if kin.penetration_m > 0.0 => SoilMemory {
@@ -825,8 +820,9 @@ fn contact_line(width_m: f64, kin: &ContactKinematics) -> Footprint {
 
 impl WheelContact {
     /// The evaluation shared by `evaluate` (the pairs within reach) and `sample` (every pair,
-    /// whose readings it leaves in the readings buffer): writes the rates and the wheel's
-    /// wrench, and returns the power terms. On a geometry failure the step is poisoned
+    /// whose readings it leaves in the readings buffer if `keep_readings`: a rate evaluation
+    /// does not copy them): writes the rates and the wheel's wrench, and returns the power
+    /// terms. On a geometry failure the step is poisoned
     /// (non-finite rates and wrench) and the error kept.
     fn evaluate_into_readings(
         &mut self,
@@ -835,6 +831,7 @@ impl WheelContact {
         rates: &mut [f64],
         efforts: &mut PortEfforts,
         reach: Reach,
+        keep_readings: bool,
     ) -> Result<ComponentPower, ComponentPower> {
         let x_ws = self.port.pose(view.ws);
         let v_wb_w = *view.ws.body_twist(self.port.body);
@@ -853,21 +850,23 @@ impl WheelContact {
                 // +0 and −0 wrenches add alike to a sum that starts at +0.
                 (Wrench::zero(), self.separated(p, states))
             } else {
-                let located = match self.adopted_pair(k, p, &x_ws, &v_wb_w, states) {
-                    Some(at) => Ok(at),
+                let reading = match self.adopted_pair(k, p, &x_ws, &v_wb_w, states) {
+                    Some(at) => Ok(self.interact(p, at, states)),
                     None => {
                         solves += 1;
-                        self.locate_pair(p, &x_ws, &v_wb_w, states)
+                        self.read_pair(p, &x_ws, &v_wb_w, states)
                     }
                 };
-                match located.map(|at| self.interact(p, at, states)) {
+                match reading {
                     Ok(r) => {
                         if r.in_contact && efforts.dampers_requested() {
                             let y = spring_extensions(p, states);
                             let d = contact_damper(self.port.body, p, &r, y, &x_ws.translation);
                             efforts.dampers.push(d);
                         }
-                        readings.push(r);
+                        if keep_readings {
+                            readings.push(r);
+                        }
                         (r.wrench_w, r.interaction)
                     }
                     Err(e) => {
@@ -1027,7 +1026,7 @@ impl Component for WheelContact {
         } else {
             Reach::All
         };
-        match self.evaluate_into_readings(view, states, rates, efforts, reach) {
+        match self.evaluate_into_readings(view, states, rates, efforts, reach, false) {
             Ok(p) | Err(p) => p,
         }
     }
@@ -1041,27 +1040,27 @@ impl Component for WheelContact {
         let v_wb_w = *view.ws.body_twist(self.port.body);
         // Only a pair that marks a terrain memory needs the model's answer (its sinkage); the
         // others need where they touch and the spring input.
-        let mut located = std::mem::take(&mut self.located);
+        let mut sinkages = std::mem::take(&mut self.sinkages);
         let mut adopted = std::mem::take(&mut self.adopted);
-        located.clear();
+        sinkages.clear();
         self.solves += self.pairs.len() as u64;
         for (p, slot) in self.pairs.iter().zip(adopted.iter_mut()) {
             let Ok(at) = self.locate_pair(p, &x_ws, &v_wb_w, states.as_ref()) else {
                 adopted.fill(None);
-                self.located = located;
+                self.sinkages = sinkages;
                 self.adopted = adopted;
                 return f64::NAN;
             };
             // Keyed by the state before this update; a settled pair's warm start is the one
             // written below (see there).
-            let warm_read = at.warm == WarmUse::Read;
-            let key = self.located_key(p, &x_ws, &v_wb_w, states.as_ref(), warm_read);
+            let (warm, tracked) = Self::key_blocks(p, &states.as_ref(), at.warm == WarmUse::Read);
+            let key = LocatedKey::new(&x_ws, &v_wb_w, warm, tracked);
             *slot = Some((key, at));
             let sinkage = p.memory.as_ref().and_then(|_| {
-                let r = self.interact(p, at, states.as_ref());
+                let r = self.interact(p, &at, states.as_ref());
                 r.in_contact.then_some(r.interaction.output.sinkage_m)
             });
-            located.push((at, sinkage));
+            sinkages.push(sinkage);
         }
         let ComponentStatesMut {
             continuous,
@@ -1070,12 +1069,12 @@ impl Component for WheelContact {
             ..
         } = states;
         let mut released = 0.0;
-        for ((p, (r, sinkage)), slot) in self.pairs.iter().zip(&located).zip(adopted.iter_mut()) {
+        // Every slot was just filled.
+        let filled = adopted.iter_mut().flatten();
+        for ((p, sinkage), (key, r)) in self.pairs.iter().zip(&sinkages).zip(filled) {
             let warm = &mut discrete[p.warm_offset..p.warm_offset + COORD_STATES];
             tracked_coords::write(&r.coords, warm);
-            if r.warm == WarmUse::Settled
-                && let Some((key, _)) = slot
-            {
+            if r.warm == WarmUse::Settled {
                 // Located again from the warm start just written, the pair would be found
                 // where it is: the next evaluation adopts it under that warm start. A pair
                 // that read it otherwise is adopted only under the old one (a wheel at rest).
@@ -1099,7 +1098,7 @@ impl Component for WheelContact {
                 continuous[o + 1] = y[1];
             }
         }
-        self.located = located;
+        self.sinkages = sinkages;
         self.adopted = adopted;
         released
     }
@@ -1136,7 +1135,7 @@ impl Component for WheelContact {
         efforts: &mut PortEfforts,
         signals: &mut Vec<f64>,
     ) -> ComponentSample {
-        let outcome = self.evaluate_into_readings(view, states, rates, efforts, Reach::All);
+        let outcome = self.evaluate_into_readings(view, states, rates, efforts, Reach::All, true);
         sample_readings(
             outcome,
             &self.readings,
