@@ -43,7 +43,7 @@ use crate::tracked_coords::{self, COORD_STATES};
 use nalgebra::{DVector, Vector3};
 use roverdyn_geometry::contact::{
     ContactCoords, ContactSolution, InitialContactOptions, ProjectionOptions, TrackingMethod,
-    contact_rate, foot_in_closed_form, initial_contact, project, sphere_contact,
+    contact_rate, foot_in_closed_form, initial_contact, project_settled, sphere_contact,
 };
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::{GeometryError, Surface};
@@ -134,7 +134,7 @@ enum WarmUse {
     /// Not at all (a closed form, or tracked coordinates): any warm start.
     Unread,
     /// Read, but the answer is settled: from the warm start it writes (itself) the same
-    /// answer comes back ([`sphere_contact`]).
+    /// answer comes back ([`sphere_contact`], [`project_settled`]).
     Settled,
     /// Read: only the same warm start.
     Read,
@@ -538,7 +538,11 @@ impl WheelContact {
         let Some(w) = warm else {
             return global().map(|s| (s, WarmUse::Read));
         };
-        match project(
+        // A sphere wheel came here because its Newton foot failed, which may depend on the
+        // warm start; for other wheels (and on planes) the shortcut declined whatever it was.
+        let declined_anyway =
+            !matches!(self.wheel, WheelSurface::Sphere(_)) || foot_in_closed_form(&p.surface);
+        match project_settled(
             &*p.surface,
             &self.wheel,
             x_es,
@@ -546,7 +550,8 @@ impl WheelContact {
             w.uv2,
             &self.projection,
         ) {
-            Ok(s) => Ok((s, WarmUse::Read)),
+            Ok((s, true)) if declined_anyway => Ok((s, WarmUse::Settled)),
+            Ok((s, _)) => Ok((s, WarmUse::Read)),
             // A lost track (a jump across a ridge, a parameter at its domain edge) falls back
             // to the global search, which is again a function of the pose alone.
             Err(_) => global().map(|s| (s, WarmUse::Read)),

@@ -69,6 +69,47 @@ fn run(
 }
 
 #[test]
+fn a_spheroid_wheel_adopting_its_projection_changes_no_number() {
+    // A wheel that is not a sphere takes the four-unknown projection, adopted where settled.
+    let model = ball(10.0, R, Vector3::new(0.0, 0.0, -G));
+    let series = |adoption: bool, kind: IntegratorKind| {
+        let mut w = WheelContact::new(
+            "ball_contact",
+            &model,
+            "ball",
+            Pose::from_axis_angle(&Vector3::x_axis(), -std::f64::consts::FRAC_PI_2),
+            roverdyn_geometry::shapes::WheelSurface::Spheroid(roverdyn_geometry::wheel::Spheroid {
+                radius_m: R,
+                half_width_m: 0.08,
+            }),
+            R,
+            0.16,
+        )
+        .unwrap();
+        w.add_surface(
+            "terrain",
+            corrugation(),
+            Pose::identity(),
+            rigid(1e5, 1e3, 1e5, 5e2, 0.7),
+        );
+        w.set_adoption(adoption);
+        let s0 = free_state(&model, [0.0, 0.0, 0.199], [0.0, 7.5, 0.0], [1.5, 0.0, 0.0]);
+        let settings =
+            RunSettings::new(0.3, 1e-3, IntegratorSettings::new(kind)).sampled_every(0.01);
+        simulate_assembly(&model, vec![Box::new(w)], &s0, &settings, &mut |_| {})
+            .unwrap()
+            .series
+    };
+    for kind in [IntegratorKind::SemiImplicitEuler, IntegratorKind::Rk4] {
+        let (adopted, solved) = (series(true, kind), series(false, kind));
+        assert!(adopted.rows.len() > 10);
+        let bits =
+            |t: &TimeSeries| -> Vec<u64> { t.rows.iter().flatten().map(|x| x.to_bits()).collect() };
+        assert_eq!(bits(&adopted), bits(&solved), "{kind:?}");
+    }
+}
+
+#[test]
 fn adopting_the_after_step_geometry_changes_no_number() {
     // Every method (one evaluation a step, four, the adaptive one with its reused stage, the
     // implicit one's damper), both tracking methods, a plane and a curved terrain, with a rock.

@@ -10,10 +10,10 @@
 
 use nalgebra::{Rotation3, Vector3};
 use roverdyn_geometry::contact::{
-    InitialContactOptions, ProjectionOptions, initial_contact, project,
+    InitialContactOptions, ProjectionOptions, initial_contact, project, project_settled,
 };
 use roverdyn_geometry::terrain::{InclinedPlane, Plane, Sinusoid};
-use roverdyn_geometry::wheel::Sphere;
+use roverdyn_geometry::wheel::{Sphere, Spheroid};
 use roverdyn_geometry::{Domain, GeometryError, HeightField, Orientation, Surface};
 use roverdyn_spatial::Pose;
 use std::f64::consts::FRAC_PI_2;
@@ -449,4 +449,60 @@ fn the_foot_on_a_wavy_slope_respects_the_step_cap_then_converges_quadratically()
     let at_least = ((foot.point - p_start).norm() / cap).ceil() as usize;
     assert!(fewest >= at_least, "{fewest} < {at_least}");
     assert!(fewest <= at_least + 6, "{fewest} > {at_least} + 6");
+}
+
+#[test]
+fn a_settled_projection_comes_back_bit_for_bit_from_its_own_parameters() {
+    // A spheroid wheel (the four-unknown projection) on a corrugation, at heights above and
+    // into the ground and along it: from a start 2 cm and 0.1 rad off, then three times from
+    // each answer's own parameters. A settled answer must come back unchanged (its iteration
+    // count aside). Fewer are settled than with a sphere's two-unknown foot: both surfaces'
+    // steps must move no bit, and the wheel's periodic longitude must normalize to itself.
+    let ground = Sinusoid {
+        amplitude_m: 0.03,
+        wavelength_m: 1.1,
+        azimuth_rad: 0.5,
+        phase_rad: 0.3,
+    };
+    let wheel = Spheroid {
+        radius_m: 0.2,
+        half_width_m: 0.08,
+    };
+    let opts = ProjectionOptions::default();
+    let (mut settled, mut total) = (0, 0);
+    for k in 0..12 {
+        let x = 0.13 * k as f64;
+        let c = Vector3::new(
+            x,
+            0.05 * x,
+            ground.height(x, 0.05 * x) + 0.19 + 0.005 * (k % 3) as f64,
+        );
+        let pose = wheel_pose(c);
+        let mut answer = project_settled(
+            &ground,
+            &wheel,
+            &pose,
+            [c.x + 0.02, c.y - 0.02],
+            [0.1, -FRAC_PI_2 + 0.1],
+            &opts,
+        )
+        .unwrap();
+        for _ in 0..3 {
+            let (uv1, uv2) = (answer.0.coords.uv1, answer.0.coords.uv2);
+            let again = project_settled(&ground, &wheel, &pose, uv1, uv2, &opts).unwrap();
+            total += 1;
+            if answer.1 {
+                settled += 1;
+                let strip = |mut s: roverdyn_geometry::contact::ContactSolution| {
+                    s.iterations = 0;
+                    s
+                };
+                assert_eq!(strip(again.0), strip(answer.0), "at {c}");
+                assert!(again.1, "a settled answer stays settled");
+            }
+            answer = again;
+        }
+    }
+    println!("{settled} of {total} answers settled");
+    assert!(settled > 0, "no answer settled, so nothing was checked");
 }

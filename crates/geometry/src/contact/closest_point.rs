@@ -72,42 +72,34 @@ pub fn project<S1: Surface + ?Sized, S2: Surface + ?Sized>(
     uv2: [f64; 2],
     opts: &ProjectionOptions,
 ) -> Result<ContactSolution, GeometryError> {
+    project_settled(s1, s2, x_12, uv1, uv2, opts).map(|(s, _)| s)
+}
+
+/// [`project`], and whether its answer is settled: started from the answer's own parameters,
+/// the projection returns the same pair bit for bit (its iteration count aside), so a caller
+/// whose next warm start is the answer may keep it.
+pub fn project_settled<S1: Surface + ?Sized, S2: Surface + ?Sized>(
+    s1: &S1,
+    s2: &S2,
+    x_12: &Pose,
+    uv1: [f64; 2],
+    uv2: [f64; 2],
+    opts: &ProjectionOptions,
+) -> Result<(ContactSolution, bool), GeometryError> {
     let (mut uv1, mut uv2) = (uv1, uv2);
     let mut last = f64::INFINITY;
     for it in 0..opts.max_iterations {
         let pg = PairGeometry::eval(s1, s2, x_12, uv1, uv2)?;
-        let (r, j) = residual_and_jacobian(&pg);
-        let step = j
-            .lu()
-            .solve(&(-r))
-            .ok_or(GeometryError::RelativeCurvature {
-                lambda_min: super::pair::relative_curvature_min(
-                    &pg.g1.curvature,
-                    &pg.g2.curvature,
-                    &pg.tangent_map(),
-                ),
-            })?;
-        // Physical lengths of the steps on each surface: |∂g/∂σ · Δσ|.
-        let l1 = (pg.g1.tangent[0] * step[0] + pg.g1.tangent[1] * step[1]).norm();
-        let l2 = (pg.g2.tangent[0] * step[2] + pg.g2.tangent[1] * step[3]).norm();
-        let len = l1.max(l2);
-        if !len.is_finite() {
-            return Err(GeometryError::NonFinite {
-                what: "projection step",
-            });
-        }
-        let scale = if len > opts.max_step_m {
-            opts.max_step_m / len
-        } else {
-            1.0
-        };
-        let ds1 = pg.g1.to_uv(step.fixed_rows::<2>(0).into_owned() * scale);
-        let ds2 = pg.g2.to_uv(step.fixed_rows::<2>(2).into_owned() * scale);
-        uv1 = [uv1[0] + ds1[0], uv1[1] + ds1[1]];
-        uv2 = [uv2[0] + ds2[0], uv2[1] + ds2[1]];
+        let (next1, next2, len) = newton_step(&pg, uv1, uv2, opts)?;
         last = len;
         if len < opts.step_tolerance_m {
-            let pg = PairGeometry::eval(s1, s2, x_12, uv1, uv2)?;
+            let moved = !(same_bits(next1, uv1) && same_bits(next2, uv2));
+            // A last step that moved no parameter leaves the geometry as it is.
+            let pg = if moved {
+                PairGeometry::eval(s1, s2, x_12, next1, next2)?
+            } else {
+                pg
+            };
             if pg.g1.normal().dot(&pg.g2.normal()) >= 0.0 {
                 return Err(GeometryError::NoConvergence {
                     what: "projection (converged to parallel, not opposite, normals)",
@@ -121,12 +113,65 @@ pub fn project<S1: Surface + ?Sized, S2: Surface + ?Sized>(
                     lambda_min: sol.relative_curvature_min,
                 });
             }
-            return Ok(sol);
+            let settled = pg.g1.outward_again(s1)
+                && pg.g2.outward_again(s2)
+                && newton_step(&pg, pg.g1.uv, pg.g2.uv, opts).is_ok_and(|(n1, n2, l)| {
+                    l < opts.step_tolerance_m && same_bits(n1, pg.g1.uv) && same_bits(n2, pg.g2.uv)
+                });
+            return Ok((sol, settled));
         }
+        (uv1, uv2) = (next1, next2);
     }
     Err(GeometryError::NoConvergence {
         what: "closest-point projection",
         iterations: opts.max_iterations,
         residual: last,
     })
+}
+
+/// One Newton step from the parameters `(uv1, uv2)`, whose pair geometry is `pg`: the next
+/// parameters and the step's physical length (the larger of the two surfaces') before the
+/// `max_step_m` limit.
+fn newton_step(
+    pg: &PairGeometry,
+    uv1: [f64; 2],
+    uv2: [f64; 2],
+    opts: &ProjectionOptions,
+) -> Result<([f64; 2], [f64; 2], f64), GeometryError> {
+    let (r, j) = residual_and_jacobian(pg);
+    let step = j
+        .lu()
+        .solve(&(-r))
+        .ok_or(GeometryError::RelativeCurvature {
+            lambda_min: super::pair::relative_curvature_min(
+                &pg.g1.curvature,
+                &pg.g2.curvature,
+                &pg.tangent_map(),
+            ),
+        })?;
+    // Physical lengths of the steps on each surface: |∂g/∂σ · Δσ|.
+    let l1 = (pg.g1.tangent[0] * step[0] + pg.g1.tangent[1] * step[1]).norm();
+    let l2 = (pg.g2.tangent[0] * step[2] + pg.g2.tangent[1] * step[3]).norm();
+    let len = l1.max(l2);
+    if !len.is_finite() {
+        return Err(GeometryError::NonFinite {
+            what: "projection step",
+        });
+    }
+    let scale = if len > opts.max_step_m {
+        opts.max_step_m / len
+    } else {
+        1.0
+    };
+    let ds1 = pg.g1.to_uv(step.fixed_rows::<2>(0).into_owned() * scale);
+    let ds2 = pg.g2.to_uv(step.fixed_rows::<2>(2).into_owned() * scale);
+    Ok((
+        [uv1[0] + ds1[0], uv1[1] + ds1[1]],
+        [uv2[0] + ds2[0], uv2[1] + ds2[1]],
+        len,
+    ))
+}
+
+fn same_bits(a: [f64; 2], b: [f64; 2]) -> bool {
+    a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()
 }

@@ -28,7 +28,7 @@ mod sphere_contact;
 mod sphere_on_plane;
 mod wheel_contacts;
 
-pub use closest_point::{ProjectionOptions, project};
+pub use closest_point::{ProjectionOptions, project, project_settled};
 pub use initial_contact::{InitialContactOptions, initial_contact};
 pub use kinematics::{ContactRate, contact_rate, pose_from_coords};
 pub use pair::{ContactCoords, ContactSolution, relative_curvature_min};
