@@ -232,19 +232,29 @@ fn after_step(
     w.after_step(&view, states);
 }
 
+/// A wheel on `ground` that adopts and one that never does, with the initial continuous and
+/// discrete states.
+fn pair_of_wheels(
+    model: &Model,
+    ground: &EnvironmentSurface,
+) -> (WheelContact, WheelContact, Vec<f64>, Vec<f64>) {
+    let adopting = wheel(model, ground.clone(), false);
+    let mut solving = wheel(model, ground.clone(), false);
+    solving.set_adoption(false);
+    let mut x = vec![0.0; adopting.n_states()];
+    let mut d = vec![0.0; adopting.n_discrete()];
+    adopting.initial_states(&mut x);
+    adopting.initial_discrete(&mut d);
+    (adopting, solving, x, d)
+}
+
 /// Semi-implicit Euler's pattern over `steps` steps of a ball rolling on `ground`: an
 /// evaluation at the state, then the after-step stage at the next state. Returns how many
 /// geometry solves the wheel made, each evaluation checked bit for bit against a wheel that
 /// never adopts.
 fn solves_over_steps(ground: EnvironmentSurface, steps: usize) -> u64 {
     let model = ball(10.0, R, Vector3::new(0.0, 0.0, -G));
-    let mut adopting = wheel(&model, ground.clone(), false);
-    let mut solving = wheel(&model, ground.clone(), false);
-    solving.set_adoption(false);
-    let mut x = vec![0.0; adopting.n_states()];
-    let mut d = vec![0.0; adopting.n_discrete()];
-    adopting.initial_states(&mut x);
-    adopting.initial_discrete(&mut d);
+    let (mut adopting, mut solving, mut x, mut d) = pair_of_wheels(&model, &ground);
     for k in 0..steps {
         let at = rolling(&model, &ground, k as f64 * 1e-3);
         let want = evaluate(&mut solving, &model, &at, &x, &d);
@@ -280,13 +290,7 @@ fn semi_implicit_euler_solves_each_pair_once_per_step() {
 fn a_changed_state_is_solved_afresh() {
     let model = ball(10.0, R, Vector3::new(0.0, 0.0, -G));
     for ground in [plane(0.0), corrugation()] {
-        let mut adopting = wheel(&model, ground.clone(), false);
-        let mut solving = wheel(&model, ground.clone(), false);
-        solving.set_adoption(false);
-        let mut x = vec![0.0; adopting.n_states()];
-        let mut d = vec![0.0; adopting.n_discrete()];
-        adopting.initial_states(&mut x);
-        adopting.initial_discrete(&mut d);
+        let (mut adopting, mut solving, mut x, mut d) = pair_of_wheels(&model, &ground);
         let a = rolling(&model, &ground, 0.0);
         // Two after-steps, so the warm start is a converged one.
         after_step(&mut adopting, &model, &a, &mut x, &mut d);

@@ -20,15 +20,20 @@ fn settings(s: &Scenario, duration_s: f64) -> RunSettings {
         .sampled_every(st.sample_interval_s)
 }
 
-/// The whole run in one go.
-fn uninterrupted(s: &Scenario, duration_s: f64) -> TimeSeries {
-    let mut sim = Simulation::new(
+/// A fresh simulation of `s` (new components) over `duration_s`.
+fn simulation(s: &Scenario, duration_s: f64) -> Simulation<'_> {
+    Simulation::new(
         &s.model,
         s.components().unwrap(),
         &s.initial_state,
         &settings(s, duration_s),
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// The whole run in one go.
+fn uninterrupted(s: &Scenario, duration_s: f64) -> TimeSeries {
+    let mut sim = simulation(s, duration_s);
     let mut series = SeriesRecorder::default();
     sim.run(&mut [&mut series], &mut |_| {}).unwrap();
     series.into_series()
@@ -37,26 +42,14 @@ fn uninterrupted(s: &Scenario, duration_s: f64) -> TimeSeries {
 /// The run to `t_mid`, snapshotted; a fresh simulation (new components) restores the snapshot
 /// and runs to the end. Returns its samples after the restore.
 fn resumed(s: &Scenario, duration_s: f64, t_mid: f64) -> TimeSeries {
-    let mut first = Simulation::new(
-        &s.model,
-        s.components().unwrap(),
-        &s.initial_state,
-        &settings(s, duration_s),
-    )
-    .unwrap();
+    let mut first = simulation(s, duration_s);
     let mut ignore = SeriesRecorder::default();
     first
         .run_until(t_mid, &mut [&mut ignore], &mut |_| {})
         .unwrap();
     let snapshot = first.snapshot();
     drop(first);
-    let mut second = Simulation::new(
-        &s.model,
-        s.components().unwrap(),
-        &s.initial_state,
-        &settings(s, duration_s),
-    )
-    .unwrap();
+    let mut second = simulation(s, duration_s);
     second.restore(&snapshot);
     let mut series = SeriesRecorder::default();
     second.run(&mut [&mut series], &mut |_| {}).unwrap();
@@ -115,13 +108,7 @@ fn a_rover_on_sand_with_ruts_resumes_bit_identically_from_a_snapshot() {
 /// and run to the end again: its components then hold what their after-step stage located at
 /// the end, a state the restored run never has. Returns the samples of the second run.
 fn rewound(s: &Scenario, duration_s: f64, t_mid: f64) -> TimeSeries {
-    let mut sim = Simulation::new(
-        &s.model,
-        s.components().unwrap(),
-        &s.initial_state,
-        &settings(s, duration_s),
-    )
-    .unwrap();
+    let mut sim = simulation(s, duration_s);
     let mut ignore = SeriesRecorder::default();
     sim.run_until(t_mid, &mut [&mut ignore], &mut |_| {})
         .unwrap();

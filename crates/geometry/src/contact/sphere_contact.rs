@@ -229,24 +229,8 @@ mod tests {
     fn newton_foot_agrees_with_the_four_unknown_projection_on_curved_terrain() {
         // A sinusoid and Gaussian hills, the sphere above and sunk, from a warm start 3 cm off.
         let wheel = WheelSurface::Sphere(Sphere { radius_m: 0.2 });
-        let terrains = [
-            EnvironmentSurface::Sinusoid(crate::terrain::Sinusoid {
-                amplitude_m: 0.05,
-                wavelength_m: 1.3,
-                azimuth_rad: 0.4,
-                phase_rad: 0.2,
-            }),
-            EnvironmentSurface::GaussianHills(crate::terrain::GaussianHills {
-                base_m: 0.0,
-                hills: vec![crate::terrain::GaussianHill {
-                    centre_m: [0.2, -0.1],
-                    height_m: 0.08,
-                    sigma_m: 0.4,
-                }],
-            }),
-        ];
         let opts = ProjectionOptions::default();
-        for env in terrains {
+        for env in curved() {
             for x in poses() {
                 let warm = [x.translation.x + 0.03, x.translation.y - 0.03];
                 let a = sphere_contact(&env, &wheel, &x, Some(warm), &opts)
@@ -268,7 +252,7 @@ mod tests {
         }
     }
 
-    /// The curved terrains of the Newton tests, with a Gaussian-hill field.
+    /// The curved terrains of the Newton tests: a corrugation and a Gaussian hill.
     fn curved() -> [EnvironmentSurface; 2] {
         [
             EnvironmentSurface::Sinusoid(crate::terrain::Sinusoid {
