@@ -37,12 +37,13 @@ use crate::contact_damper;
 use crate::contact_frame::{ContactKinematics, contact_kinematics};
 use crate::error::ContactError;
 use crate::interaction::{InteractionModel, InteractionOutput};
+use crate::located_key::LocatedKey;
 use crate::sampling::{Reading, push_signals_or_nan, sample_readings, stored_energy_or_nan};
 use crate::tracked_coords::{self, COORD_STATES};
 use nalgebra::{DVector, Vector3};
 use roverdyn_geometry::contact::{
     ContactCoords, ContactSolution, InitialContactOptions, ProjectionOptions, TrackingMethod,
-    contact_rate, initial_contact, project, sphere_contact,
+    contact_rate, foot_in_closed_form, initial_contact, project_settled, sphere_contact,
 };
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::{GeometryError, Surface};
@@ -123,6 +124,20 @@ struct Located {
     coords: ContactCoords,
     kinematics: ContactKinematics,
     input: ContactInput,
+    /// How the closest pair depended on the warm start.
+    warm: WarmUse,
+}
+
+/// How a located pair depended on its warm start, and so which warm start may reuse it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum WarmUse {
+    /// Not at all (a closed form, or tracked coordinates): any warm start.
+    Unread,
+    /// Read, but the answer is settled: from the warm start it writes (itself) the same
+    /// answer comes back ([`sphere_contact`], [`project_settled`]).
+    Settled,
+    /// Read: only the same warm start.
+    Read,
 }
 
 /// A wheel's contacts with its environment, as a [`Component`] at the wheel body's port.
@@ -142,8 +157,17 @@ pub struct WheelContact {
     error: Option<String>,
     /// Scratch for the readings of one evaluation, so the rate evaluation does not allocate.
     readings: Vec<PairReading>,
-    /// Scratch for the after-step's located pairs and sinkages, so the step does not allocate.
-    located: Vec<(Located, Option<f64>)>,
+    /// Scratch for the after-step's sinkages, so the step does not allocate.
+    sinkages: Vec<Option<f64>>,
+    /// Each pair as the after-step stage located it, with the bits it was located from: the
+    /// next evaluation at that same state (the next step's first) adopts it.
+    adopted: Vec<Option<(LocatedKey, Located)>>,
+    /// How many times a pair's contact geometry was solved in evaluations and after-steps
+    /// (adoptions and broadphase skips not counted).
+    solves: u64,
+    /// Whether an evaluation adopts what the after-step stage located (on by default; off
+    /// solves every evaluation's geometry, for comparison).
+    adoption: bool,
     projection: ProjectionOptions,
     search: InitialContactOptions,
     /// The radius of a sphere about the wheel centre that holds the wheel \[m\].
@@ -237,7 +261,10 @@ impl WheelContact {
             tracking: TrackingMethod::Projection,
             error: None,
             readings: Vec::new(),
-            located: Vec::new(),
+            sinkages: Vec::new(),
+            adopted: Vec::new(),
+            solves: 0,
+            adoption: true,
             projection: ProjectionOptions::default(),
             search: InitialContactOptions::default(),
         })
@@ -336,6 +363,15 @@ impl WheelContact {
         self
     }
 
+    /// Turns on (the default) or off the adoption, by a rate evaluation, of the pairs the
+    /// after-step stage located at exactly the evaluation's inputs. Either way the numbers are
+    /// the same bit for bit: locating a pair is a pure function of the inputs its key holds
+    /// ([`crate::located_key`]).
+    pub fn set_adoption(&mut self, on: bool) -> &mut Self {
+        self.adoption = on;
+        self
+    }
+
     /// Whether the pair is surely separated at the wheel pose `x_ws`: E is bounded, its
     /// bounding sphere and the wheel's are more than [`BROADPHASE_MARGIN_M`] apart, and the
     /// pair's contact coordinates are not states (projection tracking, whose closest pair is a
@@ -400,8 +436,10 @@ impl WheelContact {
         Ok(())
     }
 
-    /// Assigns each pair its spring and coordinate state blocks and its warm-start block.
+    /// Assigns each pair its spring and coordinate state blocks and its warm-start block; what
+    /// was located under the old layout is dropped.
     fn layout_states(&mut self) {
+        self.adopted = vec![None; self.pairs.len()];
         let mut next = 0;
         for (k, p) in self.pairs.iter_mut().enumerate() {
             p.warm_offset = k * COORD_STATES;
@@ -470,28 +508,41 @@ impl WheelContact {
         Ok(())
     }
 
+    /// The closest pair at `x_es`, and how it depended on the warm start in `discrete`.
     fn closest_pair(
         &self,
         p: &Pair,
         x_es: &Pose,
         discrete: &[f64],
-    ) -> Result<ContactSolution, GeometryError> {
+    ) -> Result<(ContactSolution, WarmUse), GeometryError> {
         let warm = tracked_coords::read(&discrete[p.warm_offset..p.warm_offset + COORD_STATES]);
         // A sphere wheel's closest pair is its centre's projection (in closed form on a plane):
         // the projection's answer at a fraction of the cost.
         let warm_uv1 = warm.map(|w| w.uv1);
-        if let Some(Ok(solved)) =
+        if let Some(Ok((solved, settled))) =
             sphere_contact(&p.surface, &self.wheel, x_es, warm_uv1, &self.projection)
         {
-            return Ok(solved);
+            let warm_use = if foot_in_closed_form(&p.surface) {
+                WarmUse::Unread
+            } else if settled {
+                WarmUse::Settled
+            } else {
+                WarmUse::Read
+            };
+            return Ok((solved, warm_use));
         }
+        // From here on the path taken depends on the warm start, if only on its absence.
         let global = || initial_contact(&*p.surface, &self.wheel, x_es, &self.search);
         // Before the first accepted step the closest pair at the initial pose is the warm
         // start: the global search costs milliseconds, a projection microseconds.
         let Some(w) = warm else {
-            return global();
+            return global().map(|s| (s, WarmUse::Read));
         };
-        match project(
+        // A sphere wheel came here because its Newton foot failed, which may depend on the
+        // warm start; for other wheels (and on planes) the shortcut declined whatever it was.
+        let declined_anyway =
+            !matches!(self.wheel, WheelSurface::Sphere(_)) || foot_in_closed_form(&p.surface);
+        match project_settled(
             &*p.surface,
             &self.wheel,
             x_es,
@@ -499,11 +550,49 @@ impl WheelContact {
             w.uv2,
             &self.projection,
         ) {
-            Ok(s) => Ok(s),
+            Ok((s, true)) if declined_anyway => Ok((s, WarmUse::Settled)),
+            Ok((s, _)) => Ok((s, WarmUse::Read)),
             // A lost track (a jump across a ridge, a parameter at its domain edge) falls back
             // to the global search, which is again a function of the pose alone.
-            Err(_) => global(),
+            Err(_) => global().map(|s| (s, WarmUse::Read)),
         }
+    }
+
+    /// The blocks of `states` pair `p` is located from: its warm start if `warm_read`, and its
+    /// tracked coordinates with kinematics tracking.
+    fn key_blocks<'s>(
+        p: &Pair,
+        states: &ComponentStates<'s>,
+        warm_read: bool,
+    ) -> (Option<&'s [f64]>, Option<&'s [f64]>) {
+        let w = p.warm_offset;
+        let (discrete, continuous) = (states.discrete, states.continuous);
+        (
+            warm_read.then(|| &discrete[w..w + COORD_STATES]),
+            p.coords_offset.map(|o| &continuous[o..o + COORD_STATES]),
+        )
+    }
+
+    /// Pair `k` (`p`) as the after-step stage located it, if that was from exactly these
+    /// inputs.
+    fn adopted_pair(
+        &self,
+        k: usize,
+        p: &Pair,
+        x_ws: &Pose,
+        v_wb_w: &Twist,
+        states: ComponentStates<'_>,
+    ) -> Option<&Located> {
+        let (key, at) = self.adopted[k].as_ref().filter(|_| self.adoption)?;
+        let (warm, tracked) = Self::key_blocks(p, &states, at.warm != WarmUse::Unread);
+        key.matches(x_ws, v_wb_w, warm, tracked).then_some(at)
+    }
+
+    /// How many times a pair's contact geometry has been solved in rate evaluations, samples
+    /// and after-steps; a pair adopted from the after-step stage, or skipped by the broadphase,
+    /// is not counted.
+    pub fn geometry_solves(&self) -> u64 {
+        self.solves
     }
 
     /// Where the pair touches and how the wheel moves there: the contact coordinates, the
@@ -525,15 +614,15 @@ impl WheelContact {
             .and_then(|o| tracked_coords::read(&states.continuous[o..o + COORD_STATES]));
         // The environment's outward normal and Gauss x axis at its point: a projection has just
         // computed them (its solution's frame 1); tracked coordinates need them evaluated.
-        let (coords, env_frame) = match tracked {
+        let (coords, env_frame, warm) = match tracked {
             Some(c) => {
                 let g1 = roverdyn_geometry::LocalGeometry::outward(&*p.surface, c.uv1[0], c.uv1[1])
                     .map_err(geo)?;
-                (c, g1.frame)
+                (c, g1.frame, WarmUse::Unread)
             }
             None => {
-                let s = self.closest_pair(p, &x_es, states.discrete).map_err(geo)?;
-                (s.coords, *s.frame1.rotation.matrix())
+                let (s, warm) = self.closest_pair(p, &x_es, states.discrete).map_err(geo)?;
+                (s.coords, *s.frame1.rotation.matrix(), warm)
             }
         };
         let wheel_point_s = self.wheel.point(coords.uv2[0], coords.uv2[1]);
@@ -564,6 +653,7 @@ impl WheelContact {
             coords,
             kinematics: kin,
             input,
+            warm,
         })
     }
 
@@ -575,16 +665,17 @@ impl WheelContact {
         states: ComponentStates<'_>,
     ) -> Result<PairReading, ContactError> {
         let located = self.locate_pair(p, x_ws, v_wb_w, states)?;
-        Ok(self.interact(p, located, states))
+        Ok(self.interact(p, &located, states))
     }
 
     /// The pair's interaction model at a located contact: its forces and the wrench they make.
-    fn interact(&self, p: &Pair, located: Located, states: ComponentStates<'_>) -> PairReading {
+    fn interact(&self, p: &Pair, located: &Located, states: ComponentStates<'_>) -> PairReading {
         let Located {
             coords,
             kinematics: kin,
             input,
-        } = located;
+            ..
+        } = *located;
         let y = spring_extensions(p, states);
         let memory = match (&p.memory, &states.terrain.ruts) {
             (Some(u), Some(map)) if kin.penetration_m > 0.0 => SoilMemory {
@@ -734,8 +825,9 @@ fn contact_line(width_m: f64, kin: &ContactKinematics) -> Footprint {
 
 impl WheelContact {
     /// The evaluation shared by `evaluate` (the pairs within reach) and `sample` (every pair,
-    /// whose readings it leaves in the readings buffer): writes the rates and the wheel's
-    /// wrench, and returns the power terms. On a geometry failure the step is poisoned
+    /// whose readings it leaves in the readings buffer if `keep_readings`: a rate evaluation
+    /// does not copy them): writes the rates and the wheel's wrench, and returns the power
+    /// terms. On a geometry failure the step is poisoned
     /// (non-finite rates and wrench) and the error kept.
     fn evaluate_into_readings(
         &mut self,
@@ -744,6 +836,7 @@ impl WheelContact {
         rates: &mut [f64],
         efforts: &mut PortEfforts,
         reach: Reach,
+        keep_readings: bool,
     ) -> Result<ComponentPower, ComponentPower> {
         let x_ws = self.port.pose(view.ws);
         let v_wb_w = *view.ws.body_twist(self.port.body);
@@ -756,23 +849,34 @@ impl WheelContact {
         readings.clear();
         let mut total = Wrench::zero();
         let mut stored_power = 0.0;
-        for p in &self.pairs {
+        let mut solves = 0;
+        for (k, p) in self.pairs.iter().enumerate() {
             let (wrench_w, interaction) = if reach == Reach::Near && self.out_of_reach(p, &x_ws) {
                 // +0 and −0 wrenches add alike to a sum that starts at +0.
                 (Wrench::zero(), self.separated(p, states))
             } else {
-                match self.read_pair(p, &x_ws, &v_wb_w, states) {
+                let reading = match self.adopted_pair(k, p, &x_ws, &v_wb_w, states) {
+                    Some(at) => Ok(self.interact(p, at, states)),
+                    None => {
+                        solves += 1;
+                        self.read_pair(p, &x_ws, &v_wb_w, states)
+                    }
+                };
+                match reading {
                     Ok(r) => {
                         if r.in_contact && efforts.dampers_requested() {
                             let y = spring_extensions(p, states);
                             let d = contact_damper(self.port.body, p, &r, y, &x_ws.translation);
                             efforts.dampers.push(d);
                         }
-                        readings.push(r);
+                        if keep_readings {
+                            readings.push(r);
+                        }
                         (r.wrench_w, r.interaction)
                     }
                     Err(e) => {
                         self.readings = readings;
+                        self.solves += solves;
                         return Err(self.poison(&e, rates, efforts));
                     }
                 }
@@ -785,6 +889,7 @@ impl WheelContact {
             }
         }
         self.readings = readings;
+        self.solves += solves;
         // The 1-junction at the wheel port: the pairs' wrenches add (seed §4).
         efforts.wrenches.push(ExternalWrench {
             port: self.port,
@@ -926,7 +1031,7 @@ impl Component for WheelContact {
         } else {
             Reach::All
         };
-        match self.evaluate_into_readings(view, states, rates, efforts, reach) {
+        match self.evaluate_into_readings(view, states, rates, efforts, reach, false) {
             Ok(p) | Err(p) => p,
         }
     }
@@ -940,18 +1045,27 @@ impl Component for WheelContact {
         let v_wb_w = *view.ws.body_twist(self.port.body);
         // Only a pair that marks a terrain memory needs the model's answer (its sinkage); the
         // others need where they touch and the spring input.
-        let mut located = std::mem::take(&mut self.located);
-        located.clear();
-        for p in &self.pairs {
+        let mut sinkages = std::mem::take(&mut self.sinkages);
+        let mut adopted = std::mem::take(&mut self.adopted);
+        sinkages.clear();
+        self.solves += self.pairs.len() as u64;
+        for (p, slot) in self.pairs.iter().zip(adopted.iter_mut()) {
             let Ok(at) = self.locate_pair(p, &x_ws, &v_wb_w, states.as_ref()) else {
-                self.located = located;
+                adopted.fill(None);
+                self.sinkages = sinkages;
+                self.adopted = adopted;
                 return f64::NAN;
             };
+            // Keyed by the state before this update; a settled pair's warm start is the one
+            // written below (see there).
+            let (warm, tracked) = Self::key_blocks(p, &states.as_ref(), at.warm == WarmUse::Read);
+            let key = LocatedKey::new(&x_ws, &v_wb_w, warm, tracked);
+            *slot = Some((key, at));
             let sinkage = p.memory.as_ref().and_then(|_| {
-                let r = self.interact(p, at, states.as_ref());
+                let r = self.interact(p, &at, states.as_ref());
                 r.in_contact.then_some(r.interaction.output.sinkage_m)
             });
-            located.push((at, sinkage));
+            sinkages.push(sinkage);
         }
         let ComponentStatesMut {
             continuous,
@@ -960,9 +1074,17 @@ impl Component for WheelContact {
             ..
         } = states;
         let mut released = 0.0;
-        for (p, (r, sinkage)) in self.pairs.iter().zip(&located) {
+        // Every slot was just filled.
+        let filled = adopted.iter_mut().flatten();
+        for ((p, sinkage), (key, r)) in self.pairs.iter().zip(&sinkages).zip(filled) {
             let warm = &mut discrete[p.warm_offset..p.warm_offset + COORD_STATES];
             tracked_coords::write(&r.coords, warm);
+            if r.warm == WarmUse::Settled {
+                // Located again from the warm start just written, the pair would be found
+                // where it is: the next evaluation adopts it under that warm start. A pair
+                // that read it otherwise is adopted only under the old one (a wheel at rest).
+                *key = key.with_warm(warm);
+            }
             if let (Some(u), Some(map)) = (&p.memory, terrain.ruts.as_mut()) {
                 // The accepted sinkage marks the cells under the contact; leaving cells commits
                 // them (no stored energy changes: see `terrain_state`).
@@ -981,7 +1103,8 @@ impl Component for WheelContact {
                 continuous[o + 1] = y[1];
             }
         }
-        self.located = located;
+        self.sinkages = sinkages;
+        self.adopted = adopted;
         released
     }
 
@@ -1017,7 +1140,7 @@ impl Component for WheelContact {
         efforts: &mut PortEfforts,
         signals: &mut Vec<f64>,
     ) -> ComponentSample {
-        let outcome = self.evaluate_into_readings(view, states, rates, efforts, Reach::All);
+        let outcome = self.evaluate_into_readings(view, states, rates, efforts, Reach::All, true);
         sample_readings(
             outcome,
             &self.readings,

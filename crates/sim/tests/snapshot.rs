@@ -20,15 +20,20 @@ fn settings(s: &Scenario, duration_s: f64) -> RunSettings {
         .sampled_every(st.sample_interval_s)
 }
 
-/// The whole run in one go.
-fn uninterrupted(s: &Scenario, duration_s: f64) -> TimeSeries {
-    let mut sim = Simulation::new(
+/// A fresh simulation of `s` (new components) over `duration_s`.
+fn simulation(s: &Scenario, duration_s: f64) -> Simulation<'_> {
+    Simulation::new(
         &s.model,
         s.components().unwrap(),
         &s.initial_state,
         &settings(s, duration_s),
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// The whole run in one go.
+fn uninterrupted(s: &Scenario, duration_s: f64) -> TimeSeries {
+    let mut sim = simulation(s, duration_s);
     let mut series = SeriesRecorder::default();
     sim.run(&mut [&mut series], &mut |_| {}).unwrap();
     series.into_series()
@@ -37,26 +42,14 @@ fn uninterrupted(s: &Scenario, duration_s: f64) -> TimeSeries {
 /// The run to `t_mid`, snapshotted; a fresh simulation (new components) restores the snapshot
 /// and runs to the end. Returns its samples after the restore.
 fn resumed(s: &Scenario, duration_s: f64, t_mid: f64) -> TimeSeries {
-    let mut first = Simulation::new(
-        &s.model,
-        s.components().unwrap(),
-        &s.initial_state,
-        &settings(s, duration_s),
-    )
-    .unwrap();
+    let mut first = simulation(s, duration_s);
     let mut ignore = SeriesRecorder::default();
     first
         .run_until(t_mid, &mut [&mut ignore], &mut |_| {})
         .unwrap();
     let snapshot = first.snapshot();
     drop(first);
-    let mut second = Simulation::new(
-        &s.model,
-        s.components().unwrap(),
-        &s.initial_state,
-        &settings(s, duration_s),
-    )
-    .unwrap();
+    let mut second = simulation(s, duration_s);
     second.restore(&snapshot);
     let mut series = SeriesRecorder::default();
     second.run(&mut [&mut series], &mut |_| {}).unwrap();
@@ -109,6 +102,48 @@ fn a_rover_on_sand_with_ruts_resumes_bit_identically_from_a_snapshot() {
         "the rear wheel must meet the front rut only after the restore"
     );
     assert_tail_identical(&whole, &tail);
+}
+
+/// The run to `t_mid`, snapshotted, run on to the end, then restored in the same simulation
+/// and run to the end again: its components then hold what their after-step stage located at
+/// the end, a state the restored run never has. Returns the samples of the second run.
+fn rewound(s: &Scenario, duration_s: f64, t_mid: f64) -> TimeSeries {
+    let mut sim = simulation(s, duration_s);
+    let mut ignore = SeriesRecorder::default();
+    sim.run_until(t_mid, &mut [&mut ignore], &mut |_| {})
+        .unwrap();
+    let snapshot = sim.snapshot();
+    sim.run_until(f64::INFINITY, &mut [&mut ignore], &mut |_| {})
+        .unwrap();
+    sim.restore(&snapshot);
+    let mut series = SeriesRecorder::default();
+    sim.run(&mut [&mut series], &mut |_| {}).unwrap();
+    // The simulation began its recorders in its first run, so this one was never told the
+    // columns; its rows are the simulation's columns.
+    let mut tail = series.into_series();
+    tail.columns = sim.columns().to_vec();
+    tail
+}
+
+#[test]
+fn a_rover_rewound_in_its_own_simulation_adopts_no_stale_contact_geometry() {
+    // The peer's six sphere wheels under semi-implicit Euler, whose every step's evaluation
+    // adopts the after-step's contact geometry: on its flat ground (closed form, keyed by
+    // the wheel poses and twists) and on a corrugation (Newton, keyed by the warm start too).
+    let sampled = |t: String| t.replace("sample_interval_s = 0.1", "sample_interval_s = 0.01");
+    let corrugated = |t: String| {
+        sampled(t).replace(
+            "kind = \"plane\"\nheight_m = 0.0\n",
+            "kind = \"sinusoid\"\namplitude_m = 0.02\nwavelength_m = 0.7\nazimuth_deg = 20.0\n",
+        )
+    };
+    for s in [
+        example("peer/type_e_like_flat.toml", sampled),
+        example("peer/type_e_like_flat.toml", corrugated),
+    ] {
+        let whole = uninterrupted(&s, 0.5);
+        assert_tail_identical(&whole, &rewound(&s, 0.5, 0.2));
+    }
 }
 
 #[test]
