@@ -51,7 +51,10 @@ speed_ki_v_per_rad = 200.0
 fn run(kind: IntegratorKind, dt_s: f64) -> RunOutcome {
     let dir = std::env::temp_dir().join(format!("roverdyn-implicit-drive-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("drive.toml");
+    // One file per test thread: the tests of this binary run at once, and one writing the
+    // file while another reads it gave the reader an empty scenario.
+    let file =
+        dir.join(format!("drive-{:?}.toml", std::thread::current().id()).replace(['(', ')'], ""));
     std::fs::write(&file, SCENARIO).unwrap();
     let s = roverdyn_scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
     let mut integ = s.settings.integrator_settings();
