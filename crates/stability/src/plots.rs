@@ -1,5 +1,7 @@
 //! The study's figures (PNG and SVG, through `roverdyn_plot`): θ_tip against heading as a polar
-//! curve per centre-of-mass height, and the seed's Fig. 8 time histories of one heading.
+//! curve per centre-of-mass height, simulated and predicted (with the predicted interval's
+//! lower end where a snap could carry the rover over), and the seed's Fig. 8 time histories of
+//! one heading.
 //!
 //! The polar curve is drawn on equal Cartesian axes: the point of heading ψ and angle θ sits
 //! at (θ cos ψ, θ sin ψ), so its distance from the origin is θ in degrees and its direction the
@@ -28,15 +30,24 @@ pub fn polar(
 ) -> Result<(), StabilityError> {
     let mut series = Vec::new();
     for &h in heights_m {
-        let mut pts: Vec<(f64, f64)> = results
-            .iter()
-            .filter(|r| r.com_height_m == h)
-            .filter_map(|r| r.tipover_deg.map(|t| polar_point(r.heading_deg, t)))
-            .collect();
-        if let Some(&first) = pts.first() {
-            pts.push(first);
+        let at_height = || results.iter().filter(move |r| r.com_height_m == h);
+        series.push((
+            format!("CoM {h:.3} m"),
+            closed_curve(at_height().map(|r| (r.heading_deg, r.tipover_deg))),
+        ));
+        series.push((
+            format!("predicted, CoM {h:.3} m"),
+            closed_curve(at_height().map(|r| (r.heading_deg, r.analytic_tipover_deg))),
+        ));
+        // Where a snap could carry the rover over, the prediction is an interval: its lower
+        // end, the snap, or the end where there is none.
+        if at_height().any(|r| r.analytic_snap_tipover_deg.is_some()) {
+            let lower = at_height().map(|r| {
+                let end = r.analytic_tipover_deg;
+                (r.heading_deg, r.analytic_snap_tipover_deg.or(end))
+            });
+            series.push((format!("predicted snap, CoM {h:.3} m"), closed_curve(lower)));
         }
-        series.push((format!("CoM {h:.3} m"), pts));
     }
     let largest = results
         .iter()
@@ -58,6 +69,17 @@ pub fn polar(
     chart.write_png(&dir.join("polar.png"), SIZE.0, SIZE.1)?;
     chart.write_svg(&dir.join("polar.svg"), SIZE.0, SIZE.1)?;
     Ok(())
+}
+
+/// The polar points of the `(heading, angle)` pairs that have an angle, closed on the first.
+fn closed_curve(angles: impl Iterator<Item = (f64, Option<f64>)>) -> Vec<(f64, f64)> {
+    let mut pts: Vec<(f64, f64)> = angles
+        .filter_map(|(psi, angle)| angle.map(|a| polar_point(psi, a)))
+        .collect();
+    if let Some(&first) = pts.first() {
+        pts.push(first);
+    }
+    pts
 }
 
 fn polar_point(heading_deg: f64, angle_deg: f64) -> (f64, f64) {
