@@ -319,7 +319,7 @@ impl<'r, 'a> Path<'r, 'a> {
     fn moved(&mut self, q: &DVector<f64>, basis: &DMatrix<f64>, z: &DVector<f64>) -> DVector<f64> {
         let model = self.rover.model;
         let v = self.rates(basis, z);
-        let mut rate = DVector::zeros(model.nq());
+        let mut rate = DVector::zeros(model.nv());
         config_rate(model, q, &v, &mut rate);
         let mut next = q.clone();
         retract(model, q, &rate, &mut next);
