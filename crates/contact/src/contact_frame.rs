@@ -16,7 +16,7 @@ use nalgebra::{Rotation3, Vector3};
 use roverdyn_spatial::{Pose, Twist};
 
 /// Everything a wheel model needs from the geometry and the motion at one contact.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ContactKinematics {
     /// `X_WC`: the contact frame in the world.
     pub x_wc: Pose,

@@ -14,7 +14,7 @@ use crate::tracked_coords::COORD_STATES;
 use roverdyn_spatial::{Pose, Twist};
 
 /// The bits of the inputs one pair was located from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) struct LocatedKey {
     pose: [u64; 12],
     twist: [u64; 6],
@@ -24,11 +24,17 @@ pub(crate) struct LocatedKey {
     tracked: Option<[u64; COORD_STATES]>,
 }
 
-fn bits<const N: usize>(values: impl IntoIterator<Item = f64>) -> [u64; N] {
-    let mut out = [0; N];
+/// The bits of `values` into `out`, entry for entry (plain slices: a chain of iterators here
+/// cost as much as the rest of the key).
+fn write_bits(out: &mut [u64], values: &[f64]) {
     for (o, v) in out.iter_mut().zip(values) {
         *o = v.to_bits();
     }
+}
+
+fn bits<const N: usize>(values: &[f64]) -> [u64; N] {
+    let mut out = [0; N];
+    write_bits(&mut out, values);
     out
 }
 
@@ -41,12 +47,14 @@ impl LocatedKey {
         warm: Option<&[f64]>,
         tracked: Option<&[f64]>,
     ) -> Self {
-        let r = x_ws.rotation.matrix();
+        let mut pose = [0; 12];
+        write_bits(&mut pose[..9], x_ws.rotation.matrix().as_slice());
+        write_bits(&mut pose[9..], x_ws.translation.as_slice());
         Self {
-            pose: bits(r.iter().chain(x_ws.translation.iter()).copied()),
-            twist: bits(v_wb_w.0.iter().copied()),
-            warm: warm.map(|w| bits(w.iter().copied())),
-            tracked: tracked.map(|t| bits(t.iter().copied())),
+            pose,
+            twist: bits(v_wb_w.0.as_slice()),
+            warm: warm.map(bits),
+            tracked: tracked.map(bits),
         }
     }
 
@@ -79,7 +87,7 @@ impl LocatedKey {
     /// The same key with the warm-start block `warm` instead.
     pub(crate) fn with_warm(self, warm: &[f64]) -> Self {
         Self {
-            warm: Some(bits(warm.iter().copied())),
+            warm: Some(bits(warm)),
             ..self
         }
     }

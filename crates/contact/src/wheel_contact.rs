@@ -67,6 +67,8 @@ struct Pair {
     /// Shared with the section's other wheels (see [`crate::environment`]).
     surface: Arc<EnvironmentSurface>,
     x_we: Pose,
+    /// `X_EW = X_WE⁻¹`, formed once: every located pair needs the wheel's pose in E (B.18).
+    x_ew: Pose,
     interaction: InteractionModel,
     /// Offset of its two spring states in the component's state slice, if it has springs.
     state_offset: Option<usize>,
@@ -119,7 +121,7 @@ impl Reading for PairReading {
 }
 
 /// Where a pair touches and how the wheel moves there (a [`PairReading`] without the forces).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Located {
     coords: ContactCoords,
     kinematics: ContactKinematics,
@@ -129,7 +131,7 @@ struct Located {
 }
 
 /// How a located pair depended on its warm start, and so which warm start may reuse it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 enum WarmUse {
     /// Not at all (a closed form, or tracked coordinates): any warm start.
     Unread,
@@ -137,7 +139,19 @@ enum WarmUse {
     /// answer comes back ([`sphere_contact`], [`project_settled`]).
     Settled,
     /// Read: only the same warm start.
+    #[default]
     Read,
+}
+
+/// A pair as the after-step stage located it, with the bits it was located from; written in
+/// place each step (a `Located` and its key are 600 bytes, and moving them through return
+/// values cost as much as locating a pair on a plane).
+#[derive(Clone, Copy, Debug, Default)]
+struct AdoptedPair {
+    key: LocatedKey,
+    at: Located,
+    /// Whether `key` and `at` hold a located pair.
+    valid: bool,
 }
 
 /// A wheel's contacts with its environment, as a [`Component`] at the wheel body's port.
@@ -161,7 +175,7 @@ pub struct WheelContact {
     sinkages: Vec<Option<f64>>,
     /// Each pair as the after-step stage located it, with the bits it was located from: the
     /// next evaluation at that same state (the next step's first) adopts it.
-    adopted: Vec<Option<(LocatedKey, Located)>>,
+    adopted: Vec<AdoptedPair>,
     /// How many times a pair's contact geometry was solved in evaluations and after-steps
     /// (adoptions and broadphase skips not counted).
     solves: u64,
@@ -292,6 +306,7 @@ impl WheelContact {
             bound_m: surface.bounding_radius_m(),
             surface,
             x_we,
+            x_ew: x_we.inverse(),
             interaction,
             state_offset: None,
             coords_offset: None,
@@ -424,7 +439,7 @@ impl WheelContact {
         mb::forward_kinematics(model, q0, &mut ws);
         let x_ws = self.port.pose(&ws);
         for p in &mut self.pairs {
-            let x_es = p.x_we.inverse() * x_ws; // B.18
+            let x_es = p.x_ew * x_ws; // B.18
             let sol = initial_contact(&*p.surface, &self.wheel, &x_es, &self.search).map_err(
                 |source| ContactError::Geometry {
                     context: format!("{} against {}", self.name, p.label),
@@ -439,7 +454,7 @@ impl WheelContact {
     /// Assigns each pair its spring and coordinate state blocks and its warm-start block; what
     /// was located under the old layout is dropped.
     fn layout_states(&mut self) {
-        self.adopted = vec![None; self.pairs.len()];
+        self.adopted = vec![AdoptedPair::default(); self.pairs.len()];
         let mut next = 0;
         for (k, p) in self.pairs.iter_mut().enumerate() {
             p.warm_offset = k * COORD_STATES;
@@ -583,7 +598,10 @@ impl WheelContact {
         v_wb_w: &Twist,
         states: ComponentStates<'_>,
     ) -> Option<&Located> {
-        let (key, at) = self.adopted[k].as_ref().filter(|_| self.adoption)?;
+        let AdoptedPair { key, at, valid } = &self.adopted[k];
+        if !(*valid && self.adoption) {
+            return None;
+        }
         let (warm, tracked) = Self::key_blocks(p, &states, at.warm != WarmUse::Unread);
         key.matches(x_ws, v_wb_w, warm, tracked).then_some(at)
     }
@@ -595,20 +613,21 @@ impl WheelContact {
         self.solves
     }
 
-    /// Where the pair touches and how the wheel moves there: the contact coordinates, the
-    /// contact kinematics and the model input, without the model's forces.
+    /// Where the pair touches and how the wheel moves there, into `out`: the contact
+    /// coordinates, the contact kinematics and the model input, without the model's forces.
     fn locate_pair(
         &self,
         p: &Pair,
         x_ws: &Pose,
         v_wb_w: &Twist,
         states: ComponentStates<'_>,
-    ) -> Result<Located, ContactError> {
+        out: &mut Located,
+    ) -> Result<(), ContactError> {
         let geo = |source| ContactError::Geometry {
             context: format!("{} against {}", self.name, p.label),
             source,
         };
-        let x_es = p.x_we.inverse() * *x_ws; // B.18
+        let x_es = p.x_ew * *x_ws; // B.18
         let tracked = p
             .coords_offset
             .and_then(|o| tracked_coords::read(&states.continuous[o..o + COORD_STATES]));
@@ -649,12 +668,13 @@ impl WheelContact {
             radius_m: self.radius_m,
             width_m: self.width_m,
         };
-        Ok(Located {
+        *out = Located {
             coords,
             kinematics: kin,
             input,
             warm,
-        })
+        };
+        Ok(())
     }
 
     fn read_pair(
@@ -664,7 +684,8 @@ impl WheelContact {
         v_wb_w: &Twist,
         states: ComponentStates<'_>,
     ) -> Result<PairReading, ContactError> {
-        let located = self.locate_pair(p, x_ws, v_wb_w, states)?;
+        let mut located = Located::default();
+        self.locate_pair(p, x_ws, v_wb_w, states, &mut located)?;
         Ok(self.interact(p, &located, states))
     }
 
@@ -1050,19 +1071,21 @@ impl Component for WheelContact {
         sinkages.clear();
         self.solves += self.pairs.len() as u64;
         for (p, slot) in self.pairs.iter().zip(adopted.iter_mut()) {
-            let Ok(at) = self.locate_pair(p, &x_ws, &v_wb_w, states.as_ref()) else {
-                adopted.fill(None);
+            let located = self.locate_pair(p, &x_ws, &v_wb_w, states.as_ref(), &mut slot.at);
+            if located.is_err() {
+                adopted.iter_mut().for_each(|s| s.valid = false);
                 self.sinkages = sinkages;
                 self.adopted = adopted;
                 return f64::NAN;
-            };
+            }
+            let at = &slot.at;
             // Keyed by the state before this update; a settled pair's warm start is the one
             // written below (see there).
             let (warm, tracked) = Self::key_blocks(p, &states.as_ref(), at.warm == WarmUse::Read);
-            let key = LocatedKey::new(&x_ws, &v_wb_w, warm, tracked);
-            *slot = Some((key, at));
+            slot.key = LocatedKey::new(&x_ws, &v_wb_w, warm, tracked);
+            slot.valid = true;
             let sinkage = p.memory.as_ref().and_then(|_| {
-                let r = self.interact(p, &at, states.as_ref());
+                let r = self.interact(p, at, states.as_ref());
                 r.in_contact.then_some(r.interaction.output.sinkage_m)
             });
             sinkages.push(sinkage);
@@ -1075,8 +1098,8 @@ impl Component for WheelContact {
         } = states;
         let mut released = 0.0;
         // Every slot was just filled.
-        let filled = adopted.iter_mut().flatten();
-        for ((p, sinkage), (key, r)) in self.pairs.iter().zip(&sinkages).zip(filled) {
+        for ((p, sinkage), slot) in self.pairs.iter().zip(&sinkages).zip(adopted.iter_mut()) {
+            let AdoptedPair { key, at: r, .. } = slot;
             let warm = &mut discrete[p.warm_offset..p.warm_offset + COORD_STATES];
             tracked_coords::write(&r.coords, warm);
             if r.warm == WarmUse::Settled {

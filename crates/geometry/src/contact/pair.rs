@@ -6,7 +6,7 @@ use nalgebra::{Matrix2, Matrix3};
 use roverdyn_spatial::Pose;
 
 /// The six contact coordinates (seed §3.3), parameters in each surface's own (u, v) order.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactCoords {
     /// (u₁, v₁) on surface 1 (terrain / obstacle).
     pub uv1: [f64; 2],

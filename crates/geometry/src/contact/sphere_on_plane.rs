@@ -40,10 +40,13 @@ pub(crate) fn sphere_on_plane(
     let phi = sd.v.normalize(theta_phi[1], sn, "v")?;
     // The plane's point as its height function forms it: h(x, y) = x · 0 + h.
     let p1 = Vector3::new(u1[0], u1[1], u1[0] * 0.0 + plane.height_m);
-    let frame2_s = sphere_frame(sphere.radius_m, theta, phi)?;
+    // One sine and cosine of each angle serve the frame and the point (`Sphere::point` forms
+    // the point from `f64::sin_cos` too, so its numbers are these).
+    let sc = (theta.sin_cos(), phi.sin_cos());
+    let frame2_s = sphere_frame(sphere.radius_m, sc, theta, phi)?;
     let r = x_12.rotation;
     let frame2 = r.matrix() * frame2_s;
-    let p2 = x_12.transform_point(&Vector3::from(sphere.point(theta, phi)));
+    let p2 = x_12.transform_point(&sphere_point(sphere.radius_m, sc));
     let z1 = Vector3::z();
     let d = (p2 - p1).dot(&z1);
     let x2 = r * frame2_s.column(0).into_owned();
@@ -66,11 +69,22 @@ pub(crate) fn sphere_on_plane(
     })
 }
 
-/// The sphere's outward Gauss frame [x y z] at (θ, φ) in its own frame, with
-/// [`crate::LocalGeometry`]'s checks for a vanishing or parallel tangent.
-fn sphere_frame(r: f64, theta: f64, phi: f64) -> Result<Matrix3<f64>, GeometryError> {
-    let (st, ct) = theta.sin_cos();
-    let (sp, cp) = phi.sin_cos();
+/// Sines and cosines of (θ, φ): `((sin θ, cos θ), (sin φ, cos φ))`.
+type SinCos = ((f64, f64), (f64, f64));
+
+/// The sphere's point at (θ, φ) in its own frame, as `Sphere::point` forms it.
+fn sphere_point(r: f64, ((st, ct), (sp, cp)): SinCos) -> Vector3<f64> {
+    Vector3::new(ct * cp * r, ct * sp * r, st * r)
+}
+
+/// The sphere's outward Gauss frame [x y z] at (θ, φ) in its own frame, from their sines and
+/// cosines, with [`crate::LocalGeometry`]'s checks for a vanishing or parallel tangent.
+fn sphere_frame(
+    r: f64,
+    ((st, ct), (sp, cp)): SinCos,
+    theta: f64,
+    phi: f64,
+) -> Result<Matrix3<f64>, GeometryError> {
     // Swapped order: a = g_φ, b = g_θ.
     let a = Vector3::new((-sp * ct) * r, (cp * ct) * r, 0.0);
     let b = Vector3::new((-st * cp) * r, (-st * sp) * r, ct * r);
@@ -193,7 +207,8 @@ mod tests {
             "{nan_foot:?}"
         );
         let near_pole = std::f64::consts::FRAC_PI_2 - 1e-13;
-        let pole = sphere_frame(sphere.radius_m, near_pole, 0.3);
+        let sc = (near_pole.sin_cos(), 0.3f64.sin_cos());
+        let pole = sphere_frame(sphere.radius_m, sc, near_pole, 0.3);
         assert!(
             matches!(pole, Err(GeometryError::Degenerate { .. })),
             "{pole:?}"
