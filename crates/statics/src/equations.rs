@@ -68,18 +68,6 @@ impl Equations {
         }
     }
 
-    /// The loads of the supports `active` on their springs at gravity `g_w`, and the
-    /// generalised force no spring balances (see [`crate::compliance`]).
-    pub(crate) fn spring_loads(
-        &self,
-        supports: &[Support],
-        active: &[usize],
-        g_w: &Vector3<f64>,
-    ) -> (Vec<f64>, DVector<f64>) {
-        let f = &self.weight_rows * g_w;
-        crate::compliance::spring_loads(supports, &self.support_rows, active, &f)
-    }
-
     /// `A` (columns for the supports in `active`, in that order) and `b` at gravity `g_w`.
     pub(crate) fn system(
         &self,

@@ -26,12 +26,9 @@
 //!   = 6 equations for 6 wheels) has unique loads; an indeterminate one gets the least-norm
 //!   loads ([`loads`] explains why that is the equal-stiffness compliant answer for a rigid
 //!   chassis).
-//! - On contact springs ([`Support::on_springs`], [`ContactSprings`]): the wheels are stuck on
-//!   linear normal and tangential springs with Coulomb's limit, and the loads are the
-//!   small-displacement equilibrium of the mechanism on them (`compliance`). That is the
-//!   simulated stability experiment's own contact; for a mechanism whose pivots stand above
-//!   the ground it shares the tangential forces differently from the rule above, and so the
-//!   normal loads.
+//! - On contact springs ([`Support::on_springs`], [`ContactSprings`]) the rover is the
+//!   simulated experiment's, and both [`loads`] and [`tipover`] follow its equilibrium on them
+//!   (see below).
 //! - As θ grows, a load reaches zero and that wheel lifts (with every wheel whose load would
 //!   reach zero within 0.1° more). If the wheels still down cannot hold the rover, it moves
 //!   along the motion gravity drives until a passive joint meets its stop, which then holds it
@@ -46,16 +43,15 @@
 //! given: it follows the rover's equilibrium on its contact springs as the slope rises, with the
 //! tangential springs' stretch carried from shape to shape and slid at Coulomb's circle, and the
 //! pivots on the model's penalty stops. A mode that a lifted wheel frees is then resisted by the
-//! preload the other springs already hold, which the small-displacement balance above, started
-//! unloaded in each shape, lacks (Type-E at ψ = 15°: 54.4° there, 47.3° here, 47.2° simulated).
-//! It is what `roverdyn stability` sets beside the simulation.
+//! preload the other springs already hold, which a small-displacement balance started unloaded
+//! in each shape (session 8's, removed) lacked: Type-E at ψ = 15° gave 54.4° that way, 47.3°
+//! here, 47.2° simulated. It is what `roverdyn stability` sets beside the simulation.
 //!
 //! # API
 //! [`loads`] at one gravity, [`tipover`] at one heading, [`tipover_along_path`] at one heading
 //! on springs; [`Support::sphere_on_plane`] places a sphere wheel's contact point (its centre
 //! minus r n).
 
-mod compliance;
 mod equations;
 mod error;
 mod loads;
@@ -66,10 +62,9 @@ mod rover;
 mod stance;
 mod tipover;
 
-pub use compliance::ContactSprings;
 pub use error::StaticsError;
 pub use loads::loads;
 pub use path::tipover_along_path;
-pub use rover::{StandingRover, Support};
+pub use rover::{ContactSprings, StandingRover, Support};
 pub use stance::TIP_ROTATION_RAD;
 pub use tipover::{Liftoff, TipoverPrediction, tipover};

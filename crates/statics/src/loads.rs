@@ -14,7 +14,7 @@ use roverdyn_multibody::{BodyId, Workspace, forward_kinematics};
 
 use crate::equations::Equations;
 use crate::rover::total_mass;
-use crate::{StandingRover, StaticsError, Support};
+use crate::{StandingRover, StaticsError};
 
 /// A singular value of A below this share of the largest is dropped by the pseudo-inverse: the
 /// equations are exact to round-off (1e-16), and their genuine rows are not 1e-10 weaker than
@@ -34,8 +34,7 @@ pub(crate) struct Balance {
     /// `|A N − b|` [N and N·m].
     pub(crate) residual: f64,
     /// The generalised force nothing balances, `[nmotions]`, as the motion along which gravity
-    /// does positive work: `A N − b` (`= f + A N`, f the weight's force) for loads along
-    /// gravity, `f − K z` on springs.
+    /// does positive work: `A N − b` (`= f + A N`, f the weight's force).
     pub(crate) unbalanced: DVector<f64>,
 }
 
@@ -111,22 +110,8 @@ impl Balance {
         }
     }
 
-    /// The balance of the supports `active` under gravity `g_w`: on their springs if they
-    /// have them (see [`crate::compliance`]), else with the loads along gravity.
-    pub(crate) fn of(
-        equations: &Equations,
-        supports: &[Support],
-        active: &[usize],
-        g_w: &Vector3<f64>,
-    ) -> Self {
-        if supports.first().is_some_and(|s| s.springs.is_some()) {
-            let (loads, unbalanced) = equations.spring_loads(supports, active, g_w);
-            return Self {
-                residual: unbalanced.norm(),
-                loads,
-                unbalanced,
-            };
-        }
+    /// The balance of the supports `active` under gravity `g_w`, with the loads along gravity.
+    pub(crate) fn of(equations: &Equations, active: &[usize], g_w: &Vector3<f64>) -> Self {
         let (a, b) = equations.system(active, g_w);
         Self::solve(&a, &b)
     }
@@ -157,6 +142,9 @@ impl Balance {
 pub fn loads(rover: &StandingRover<'_>, gravity_w: Vector3<f64>) -> Result<Vec<f64>, StaticsError> {
     rover.validate()?;
     check_gravity(&gravity_w)?;
+    if rover.supports.iter().any(|s| s.springs.is_some()) {
+        return crate::path::loads_on_springs(rover, &gravity_w);
+    }
     let equations = Equations::new(
         rover.model,
         rover.q,
@@ -164,7 +152,7 @@ pub fn loads(rover: &StandingRover<'_>, gravity_w: Vector3<f64>) -> Result<Vec<f
         &rover.initial_locks(),
     );
     let all: Vec<usize> = (0..rover.supports.len()).collect();
-    let balance = Balance::of(&equations, &rover.supports, &all, &gravity_w);
+    let balance = Balance::of(&equations, &all, &gravity_w);
     match balance.verdict(&Scale::new(rover, &gravity_w)) {
         Verdict::Stands => Ok(balance.loads),
         Verdict::Pulls(pulling) => Err(pulling_error(rover, &all, &balance, &pulling)),

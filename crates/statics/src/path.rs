@@ -700,6 +700,26 @@ pub fn tipover_along_path(
     })
 }
 
+/// The normal loads [N] of a rover on contact springs standing under gravity `gravity_w`, in
+/// the order of its supports: its equilibrium reached from its standing configuration with the
+/// springs unstretched (what [`crate::loads`] gives for a rover on springs).
+pub(crate) fn loads_on_springs(
+    rover: &StandingRover<'_>,
+    gravity_w: &Vector3<f64>,
+) -> Result<Vec<f64>, StaticsError> {
+    let mut path = Path::new(rover)?;
+    let mut state = path.initial_state();
+    if path.settle(&mut state, gravity_w) == Outcome::Tipped {
+        return Err(StaticsError::CannotStand {
+            reason: "it finds no equilibrium on its springs at that gravity".into(),
+        });
+    }
+    forward_kinematics(rover.model, &state.q, &mut path.ws);
+    Ok((0..state.wheels.len())
+        .map(|i| path.springs[i].normal_n_per_m * path.spring_stretch(&state, i).0.max(0.0))
+        .collect())
+}
+
 /// The wheels that left the plane between `before` and `after` at `slope_rad`, and the joints
 /// that came onto a stop.
 fn lifted(path: &Path<'_, '_>, before: &PathState, after: &PathState, slope_rad: f64) -> Liftoff {

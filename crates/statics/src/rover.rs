@@ -4,7 +4,17 @@ use nalgebra::{DVector, Vector3};
 use roverdyn_multibody::{BodyId, JointId, Model, Workspace, forward_kinematics};
 
 use crate::StaticsError;
-use crate::compliance::ContactSprings;
+
+/// A wheel's contact springs [N/m] and its Coulomb friction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactSprings {
+    /// Along the plane's normal.
+    pub normal_n_per_m: f64,
+    /// Across it (both directions).
+    pub tangential_n_per_m: f64,
+    /// Coulomb's μ: a wheel whose tangential force would exceed μ N slides.
+    pub friction_coefficient: f64,
+}
 
 /// A point where the ground carries the rover: a sphere wheel's contact point on a plane.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,7 +31,7 @@ pub struct Support {
     pub radius_m: f64,
     /// The plane's outward unit normal in the world.
     pub normal_w: Vector3<f64>,
-    /// The wheel's contact springs, if it stands on springs (see [`crate::compliance`]);
+    /// The wheel's contact springs, if it stands on springs (see [`crate::tipover_along_path`]);
     /// without them its load is along gravity. All supports of a rover have them or none.
     pub springs: Option<ContactSprings>,
 }

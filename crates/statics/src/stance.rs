@@ -117,7 +117,7 @@ impl<'r, 'a> Stance<'r, 'a> {
     }
 
     pub(crate) fn balance(&self, g_w: &Vector3<f64>) -> Balance {
-        Balance::of(&self.equations, &self.supports, &self.down, g_w)
+        Balance::of(&self.equations, &self.down, g_w)
     }
 
     /// The joints held now: the rover's own locks, those at a stop and those hanging.

@@ -118,6 +118,9 @@ pub fn tipover(
     heading_rad: f64,
 ) -> Result<TipoverPrediction, StaticsError> {
     let slopes = SlopeGravity::new(rover, heading_rad)?;
+    if rover.supports.iter().any(|s| s.springs.is_some()) {
+        return crate::tipover_along_path(rover, heading_rad);
+    }
     let (g0, gravity_at) = (slopes.level, |s: f64| slopes.at(s));
     let scale = Scale::new(rover, &g0);
     let mut stance = Stance::new(rover);

@@ -6,7 +6,7 @@ mod common;
 
 use common::{G, centre_of_mass, rigid_vehicle, total_mass, with_springs};
 use nalgebra::Vector3;
-use roverdyn_statics::{ContactSprings, tipover_along_path};
+use roverdyn_statics::{ContactSprings, loads, tipover, tipover_along_path};
 
 const HEADINGS_DEG: std::ops::RangeInclusive<i32> = 0..=24;
 
@@ -78,5 +78,28 @@ fn a_box_on_slippery_wheels_slides_at_atan_mu() {
             15 * k,
             f64::atan(mu)
         );
+    }
+}
+
+/// A rover on springs is asked of `tipover` and `loads` as of the path: the same prediction, and
+/// on level ground loads that carry the weight (the springs' equilibrium, to the descent's 1e-7
+/// of the weight per motion) and follow the box's symmetry.
+#[test]
+fn tipover_and_loads_on_springs_are_the_paths() {
+    let rig = box_on_springs(0.6, 0.45, 4.0);
+    for psi in [0.0, 0.7] {
+        assert_eq!(
+            tipover(&rig.rover(), psi).unwrap(),
+            tipover_along_path(&rig.rover(), psi).unwrap()
+        );
+    }
+    let weight = total_mass(&rig) * G;
+    let n = loads(&rig.rover(), Vector3::new(0.0, 0.0, -G)).unwrap();
+    assert!(
+        (n.iter().sum::<f64>() - weight).abs() < 1e-6 * weight,
+        "{n:?}"
+    );
+    for load in &n {
+        assert!((load - weight / 4.0).abs() < 1e-6 * weight, "{n:?}");
     }
 }

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{G, centre_of_mass, rigid_vehicle, total_mass, with_springs};
+use common::{G, centre_of_mass, rigid_vehicle, total_mass};
 use nalgebra::Vector3;
 use roverdyn_statics::{ContactSprings, StaticsError, loads, tipover};
 
@@ -214,94 +214,6 @@ fn a_wheel_free_to_roll_cannot_hold_the_rover_on_a_slope() {
     // Any slope along the wheel's travel: loads along gravity cannot stop it rolling.
     let got = tipover(&rover, 0.0).unwrap();
     assert!(got.tipover_rad < 1e-6, "{got:?}");
-}
-
-/// On stuck contact springs with Coulomb friction the box tips where it does with its loads
-/// along gravity: the tangential forces act on the ground, so they have no moment about the
-/// ground edge it tips over, whatever share each wheel takes (`compliance`). μ = 4 is the
-/// stability study's; at these slopes (≤ 62°) the downhill pair needs tan θ < 2 of it.
-#[test]
-fn a_box_on_contact_springs_tips_at_the_same_closed_form() {
-    let (a, b) = (0.6, 0.45);
-    let rig = rigid_vehicle(
-        120.0,
-        Vector3::new(0.0, 0.0, 0.7),
-        &[
-            ("fl", [a, b]),
-            ("fr", [a, -b]),
-            ("rl", [-a, b]),
-            ("rr", [-a, -b]),
-        ],
-        3.0,
-        0.15,
-    );
-    let springs = ContactSprings {
-        normal_n_per_m: 3.2e5,
-        tangential_n_per_m: 3.2e5,
-        friction_coefficient: 4.0,
-    };
-    let rig = with_springs(rig, springs);
-    let h = centre_of_mass(&rig).z;
-    for k in HEADINGS_DEG {
-        let psi = heading_rad(k);
-        let d = (a / psi.cos().abs()).min(b / psi.sin().abs());
-        let expected = (d / h).atan();
-        let got = tipover(&rig.rover(), psi).unwrap();
-        assert!(
-            (got.tipover_rad - expected).abs() < ANGLE_TOL_RAD,
-            "heading {}°: {} rad, expected {expected} rad",
-            15 * k,
-            got.tipover_rad
-        );
-    }
-}
-
-/// The same box on wheels of low friction slides before it can tip: a rigid body on a plane
-/// stands on its springs while one wheel still sticks, and the last one lets go where the
-/// friction of all of them, μ Σ N = μ W cos θ, no longer holds the weight's pull W sin θ, so
-/// at tan θ = μ in every heading (the loads' share does not matter). μ = 0.3 is below the
-/// smallest d/h of the box (0.45 / 0.65 = 0.69), so tipping cannot come first. The rover is
-/// then moved along its slide until every wheel has left its place by a radius (the stance's
-/// slide rule) and is reported as unable to stand there.
-#[test]
-fn a_box_on_slippery_wheels_slides_at_atan_mu_in_every_heading() {
-    let (a, b, mu) = (0.6, 0.45, 0.3);
-    let rig = rigid_vehicle(
-        120.0,
-        Vector3::new(0.0, 0.0, 0.7),
-        &[
-            ("fl", [a, b]),
-            ("fr", [a, -b]),
-            ("rl", [-a, b]),
-            ("rr", [-a, -b]),
-        ],
-        3.0,
-        0.15,
-    );
-    let springs = ContactSprings {
-        normal_n_per_m: 3.2e5,
-        tangential_n_per_m: 3.2e5,
-        friction_coefficient: mu,
-    };
-    let rig = with_springs(rig, springs);
-    let h = centre_of_mass(&rig).z;
-    assert!(mu < b / h, "tipping must not come first");
-    for k in HEADINGS_DEG {
-        let psi = heading_rad(k);
-        let got = tipover(&rig.rover(), psi).unwrap();
-        assert!(
-            (got.tipover_rad - mu.atan()).abs() < ANGLE_TOL_RAD,
-            "heading {}°: {} rad, expected atan μ = {} rad",
-            15 * k,
-            got.tipover_rad,
-            mu.atan()
-        );
-        assert!(
-            got.liftoffs.is_empty(),
-            "no wheel lifts: {:?}",
-            got.liftoffs
-        );
-    }
 }
 
 #[test]
