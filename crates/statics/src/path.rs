@@ -37,7 +37,7 @@
 use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
 use roverdyn_multibody::{
     BodyId, Expressed, FramePort, Model, Workspace, add_frame_generalised_force, config_rate,
-    forward_kinematics, project_positions, retract, stop_energy, stop_force,
+    first_moment_w, forward_kinematics, project_positions, retract, stop_energy, stop_force,
 };
 use roverdyn_spatial::{Pose, Wrench};
 
@@ -358,11 +358,14 @@ impl<'r, 'a> Path<'r, 'a> {
         let mut damping = 0.0;
         let mut checkpoint_j = f64::INFINITY;
         for step in 0..MAX_DESCENT_STEPS {
-            if self.tipped(state) {
+            if !state.q.iter().all(|x| x.is_finite()) {
+                return Outcome::Tipped;
+            }
+            let here = self.evaluate(&state.q, state, g_w);
+            if self.tipped() {
                 return Outcome::Tipped;
             }
             let basis = admissible_motions(model, &state.q, &self.dofs, &mut self.ws);
-            let here = self.evaluate(&state.q, state, g_w);
             let gradient = self.gradient(&here.force, &basis);
             if gradient.amax() < self.gradient_tol {
                 return Outcome::Stands;
@@ -532,12 +535,8 @@ impl<'r, 'a> Path<'r, 'a> {
     fn energy_margin_j(&mut self, state: &PathState, g_w: &Vector3<f64>) -> f64 {
         let model = self.rover.model;
         forward_kinematics(model, &state.q, &mut self.ws);
-        let (mut mass, mut first_moment) = (0.0, Vector3::zeros());
-        for b in (0..model.nbodies()).map(BodyId) {
-            let inertia = model.body_inertia(b);
-            mass += inertia.mass();
-            first_moment += inertia.mass() * self.ws.body_pose(b).transform_point(&inertia.com());
-        }
+        let mass = total_mass(model);
+        let com_w = first_moment_w(model, &self.ws) / mass;
         let points: Vec<Vector3<f64>> = self
             .rover
             .supports
@@ -546,17 +545,13 @@ impl<'r, 'a> Path<'r, 'a> {
             .filter(|(_, w)| w.touching)
             .map(|(s, _)| s.contact_point_w(&self.ws))
             .collect();
-        energy_stability_margin_j(mass, &(first_moment / mass), &points, g_w)
+        energy_stability_margin_j(mass, &com_w, &points, g_w)
     }
 
-    /// Whether the chassis has turned past [`TIP_ROTATION_RAD`], every wheel has slid a radius,
-    /// or the configuration was lost.
-    fn tipped(&mut self, state: &PathState) -> bool {
-        if !state.q.iter().all(|x| x.is_finite()) {
-            return true;
-        }
+    /// Whether, at the kinematics in the workspace, the chassis has turned past
+    /// [`TIP_ROTATION_RAD`] or every wheel has slid a radius.
+    fn tipped(&self) -> bool {
         let model = self.rover.model;
-        forward_kinematics(model, &state.q, &mut self.ws);
         if let (Some(root), Some(start)) = (root_body(model), self.start_attitude) {
             let now = self.ws.body_pose(root).rotation;
             if (start.inverse() * now).angle() > TIP_ROTATION_RAD {
