@@ -81,6 +81,7 @@ impl SpatialInertia {
     }
 
     /// The 6×6 matrix `[[I_o, ĥ], [ĥᵀ, m 1]]` acting on twists `[ω; v]`.
+    #[inline]
     pub fn matrix(&self) -> Matrix6<f64> {
         let h = skew(&self.first_moment);
         let mut m = Matrix6::zeros();
@@ -111,6 +112,7 @@ impl SpatialInertia {
 
     /// Re-expresses this inertia, given in B, in frame A, with `x_ab` the pose of B in A:
     /// `I_A = Ad(X_AB)^{-T} I_B Ad(X_AB)⁻¹`.
+    #[inline]
     pub fn transform(&self, x_ab: &Pose) -> SpatialInertia {
         let r = x_ab.rotation.matrix();
         let p = x_ab.translation;

@@ -63,22 +63,26 @@ impl Pose {
     }
 
     /// The inverse transform `X_BA = X_AB⁻¹ = (Rᵀ, −Rᵀ p)`.
+    #[inline]
     pub fn inverse(&self) -> Self {
         let rt = self.rotation.inverse();
         Self::new(rt, -(rt * self.translation))
     }
 
     /// Maps a point from B coordinates to A coordinates.
+    #[inline]
     pub fn transform_point(&self, p_b: &Vector3<f64>) -> Vector3<f64> {
         self.rotation * p_b + self.translation
     }
 
     /// Rotates a free vector from B coordinates to A coordinates.
+    #[inline]
     pub fn transform_vector(&self, v_b: &Vector3<f64>) -> Vector3<f64> {
         self.rotation * v_b
     }
 
     /// The adjoint map on twists: `V_A = Ad(X_AB) V_B`, `Ad = [[R, 0], [p̂R, R]]`.
+    #[inline]
     pub fn ad_twist(&self, v_b: &Twist) -> Twist {
         let w = self.rotation * v_b.angular();
         let v = self.rotation * v_b.linear() + self.translation.cross(&w);
@@ -86,6 +90,7 @@ impl Pose {
     }
 
     /// The inverse adjoint: `V_B = Ad(X_AB)⁻¹ V_A`, computed without forming the inverse pose.
+    #[inline]
     pub fn ad_twist_inv(&self, v_a: &Twist) -> Twist {
         let w_a = v_a.angular();
         let v = v_a.linear() - self.translation.cross(&w_a);
@@ -95,6 +100,7 @@ impl Pose {
 
     /// The co-adjoint map on wrenches: `F_A = Ad(X_AB)^{-T} F_B = [[R, p̂R], [0, R]] F_B`.
     /// It is dual to [`Pose::ad_twist`]: power is preserved.
+    #[inline]
     pub fn ad_wrench(&self, f_b: &Wrench) -> Wrench {
         let f = self.rotation * f_b.force();
         let t = self.rotation * f_b.torque() + self.translation.cross(&f);
@@ -102,6 +108,7 @@ impl Pose {
     }
 
     /// The inverse co-adjoint: `F_B = Ad(X_AB)ᵀ F_A`.
+    #[inline]
     pub fn ad_wrench_inv(&self, f_a: &Wrench) -> Wrench {
         let f_w = f_a.force();
         let t = f_a.torque() - self.translation.cross(&f_w);
@@ -135,6 +142,7 @@ impl Pose {
 impl Mul for Pose {
     type Output = Pose;
     /// Composition `X_AC = X_AB * X_BC`.
+    #[inline]
     fn mul(self, rhs: Pose) -> Pose {
         Pose::new(
             self.rotation * rhs.rotation,
@@ -146,6 +154,7 @@ impl Mul for Pose {
 impl Mul<&Pose> for &Pose {
     type Output = Pose;
     /// Composition `X_AC = X_AB * X_BC`.
+    #[inline]
     fn mul(self, rhs: &Pose) -> Pose {
         *self * *rhs
     }
