@@ -9,6 +9,7 @@ use roverdyn_spatial::{Twist, Wrench};
 
 use crate::kinematics::{forward_kinematics, forward_velocities, joint_twist};
 use crate::ports::{ExternalWrench, accumulate_external_wrenches};
+use crate::spd_inverse6::spd_inverse6;
 use crate::{DynamicsError, Model, Workspace};
 
 /// Forward dynamics by ABA: `v̇ = M⁻¹ (tau − C(q, v) + Σ Jᵀ F_ext)`, written to `ws.vdot()`.
@@ -123,8 +124,9 @@ fn project_one(
     true
 }
 
-/// Multi-DoF projection (free joints) with `S` as a 6×n block, `D⁻¹` by Cholesky; into the
-/// parent only if there is one. False if a pivot of `D` is not usable.
+/// Multi-DoF projection (free joints) with `S` as a 6×n block, `D⁻¹` by Cholesky
+/// ([`spd_inverse6`]); into the parent only if there is one. False if a pivot of `D` is not
+/// usable.
 fn project_many(
     i: usize,
     o: usize,
@@ -149,16 +151,15 @@ fn project_many(
         d[(k, k)] = 1.0;
     }
     let scale = ia.diagonal().amax();
-    let Some(chol) = d.cholesky() else {
+    let Some((d_inv, l_diag)) = spd_inverse6(&d) else {
         return false;
     };
     if (0..n).any(|k| {
-        let pivot = chol.l_dirty()[(k, k)].powi(2);
+        let pivot = l_diag[k].powi(2);
         pivot.is_nan() || pivot <= PIVOT_REL_TOL * scale
     }) {
         return false;
     }
-    let d_inv = chol.inverse();
     if let Some(p) = parent {
         let u_dinv = u_mat * d_inv;
         let ia_child = ia - u_dinv * u_mat.transpose();

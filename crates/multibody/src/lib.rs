@@ -75,6 +75,7 @@ mod pivoted_cholesky;
 mod ports;
 mod projection;
 mod rnea;
+mod spd_inverse6;
 mod state;
 mod workspace;
 
