@@ -6,7 +6,7 @@ use nalgebra::DVector;
 use crate::damping::{Dampers, assemble_damping};
 use crate::kinematics::{forward_kinematics, forward_velocities};
 use crate::passive::passive_forces;
-use crate::ports::{ExternalWrench, PowerBalance, accumulate_external_wrenches, frame_port_power};
+use crate::ports::{ExternalWrench, PowerBalance, accumulate_external_wrenches};
 use crate::rnea::rnea_from_kinematics;
 use crate::{DynamicsError, Model, Workspace, constrained, ltl};
 
@@ -127,7 +127,7 @@ fn dynamics_from_kinematics(
     let mut total = std::mem::take(&mut ws.total_tau);
     total.as_mut_slice().copy_from_slice(ws.passive.as_slice());
     total += tau;
-    accumulate_external_wrenches(model, wrenches, ws);
+    let frame_ports_w = accumulate_external_wrenches(model, wrenches, ws);
     // Without loops the articulated-body algorithm is the faster route (O(n) on long chains,
     // where the LTL factor is dense); with loops the LTL factor is needed for the Delassus
     // matrix, and the implicit dynamics need it for M + h·B.
@@ -146,7 +146,7 @@ fn dynamics_from_kinematics(
     let joint_ports_w = tau.dot(v);
     Ok(PowerBalance {
         joint_ports_w,
-        frame_ports_w: frame_port_power(wrenches, ws),
+        frame_ports_w,
         damping_w: passive.damping_w,
         stop_damping_w: passive.stop_damping_w,
         constraint_w,

@@ -66,17 +66,25 @@ pub(crate) fn twist_from_world(x_wf: &Pose, v: &Twist, expressed: Expressed) -> 
     }
 }
 
-/// Sums the external wrenches per body, in the world at the world origin (needs kinematics).
+/// Sums the external wrenches per body, in the world at the world origin (needs kinematics),
+/// and returns the power they bring in at the twists in `ws` (needs velocities too):
+/// [`frame_port_power`]'s number, from the same world wrenches, without forming them again.
 pub(crate) fn accumulate_external_wrenches(
     model: &Model,
     wrenches: &[ExternalWrench],
     ws: &mut Workspace,
-) {
+) -> f64 {
     ws.f_ext.iter_mut().for_each(|f| *f = Wrench::zero());
+    // From −0, as the iterator sum in `frame_port_power` starts.
+    let mut power = -0.0;
     for w in wrenches.iter().filter(|w| w.port.body.0 < model.nbodies()) {
         let x_wf = w.port.pose(ws);
-        ws.f_ext[w.port.body.0] += wrench_to_world(&x_wf, &w.wrench, w.expressed);
+        let b = w.port.body.0;
+        let f_w = wrench_to_world(&x_wf, &w.wrench, w.expressed);
+        ws.f_ext[b] += f_w;
+        power += f_w.power(&ws.v_w[b]);
     }
+    power
 }
 
 /// The twist of a frame port at `(q, v)`, expressed as asked.
