@@ -633,18 +633,21 @@ impl WheelContact {
             .and_then(|o| tracked_coords::read(&states.continuous[o..o + COORD_STATES]));
         // The environment's outward normal and Gauss x axis at its point: a projection has just
         // computed them (its solution's frame 1); tracked coordinates need them evaluated.
-        let (coords, env_frame, warm) = match tracked {
+        let (coords, env_frame, warm, wheel_point_s) = match tracked {
             Some(c) => {
                 let g1 = roverdyn_geometry::LocalGeometry::outward(&*p.surface, c.uv1[0], c.uv1[1])
                     .map_err(geo)?;
-                (c, g1.frame, WarmUse::Unread)
+                (c, g1.frame, WarmUse::Unread, None)
             }
             None => {
                 let (s, warm) = self.closest_pair(p, &x_es, states.discrete).map_err(geo)?;
-                (s.coords, *s.frame1.rotation.matrix(), warm)
+                (s.coords, *s.frame1.rotation.matrix(), warm, s.point2_own)
             }
         };
-        let wheel_point_s = self.wheel.point(coords.uv2[0], coords.uv2[1]);
+        // A closed form (a sphere on a plane) has the wheel's point already, as the wheel
+        // forms it: its sines are not taken again.
+        let wheel_point_s =
+            wheel_point_s.unwrap_or_else(|| self.wheel.point(coords.uv2[0], coords.uv2[1]));
         let wheel_point_w = x_ws.transform_point(&Vector3::from(wheel_point_s));
         let normal_w = p.x_we.transform_vector(&env_frame.column(2).into_owned());
         let env_x_w = p.x_we.transform_vector(&env_frame.column(0).into_owned());

@@ -31,6 +31,9 @@ pub struct ContactSolution {
     pub relative_curvature_min: f64,
     /// Newton iterations used.
     pub iterations: usize,
+    /// Surface 2's point in its own frame, where a closed form had it at hand (a sphere on a
+    /// plane): the numbers `Surface::point` forms at `coords.uv2`.
+    pub point2_own: Option<[f64; 3]>,
 }
 
 /// The outward geometry of both surfaces, with surface 2's quantities rotated into frame 1.
@@ -113,6 +116,7 @@ pub(crate) fn solution(pg: &PairGeometry, iterations: usize) -> ContactSolution 
         frame2: pose(g2),
         relative_curvature_min: lam,
         iterations,
+        point2_own: None,
     }
 }
 

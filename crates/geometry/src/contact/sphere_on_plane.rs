@@ -46,7 +46,8 @@ pub(crate) fn sphere_on_plane(
     let frame2_s = sphere_frame(sphere.radius_m, sc, theta, phi)?;
     let r = x_12.rotation;
     let frame2 = r.matrix() * frame2_s;
-    let p2 = x_12.transform_point(&sphere_point(sphere.radius_m, sc));
+    let p2_own = sphere_point(sphere.radius_m, sc);
+    let p2 = x_12.transform_point(&p2_own);
     let z1 = Vector3::z();
     let d = (p2 - p1).dot(&z1);
     let x2 = r * frame2_s.column(0).into_owned();
@@ -66,6 +67,7 @@ pub(crate) fn sphere_on_plane(
         frame2: Pose::new(Rotation3::from_matrix_unchecked(frame2), p2),
         relative_curvature_min: 1.0 / sphere.radius_m,
         iterations: 0,
+        point2_own: Some(p2_own.into()),
     })
 }
 
@@ -179,6 +181,11 @@ mod tests {
                     bits(&general),
                     "pose {i}: {ours:?} vs {general:?}"
                 );
+                // The sphere's own point is the one the sphere forms at its parameters (the
+                // contact reads it instead of forming it again).
+                let [t, f] = ours.coords.uv2;
+                let own = Surface::point(&sphere, t, f).map(f64::to_bits);
+                assert_eq!(ours.point2_own.map(|p| p.map(f64::to_bits)), Some(own));
                 // The relative curvature, exact here, is the general path's to round-off.
                 assert!(
                     (ours.relative_curvature_min - general.relative_curvature_min).abs()
