@@ -62,6 +62,9 @@ pub fn tangential(
             (f, sat)
         }
         Coupling::Isotropic => {
+            if clearly_inside(f, cap) {
+                return (f, [false; 2]);
+            }
             let norm = f[0].hypot(f[1]);
             if norm > cap {
                 let s = if norm > 0.0 { cap / norm } else { 0.0 };
@@ -101,6 +104,9 @@ pub fn slide_anchor(kv: KelvinVoigt, y: &mut [f64; 2], capacity_n: f64, coupling
             }
         }
         Coupling::Isotropic => {
+            if clearly_inside(*y, cap_y) {
+                return;
+            }
             let norm = y[0].hypot(y[1]);
             if norm > cap_y {
                 let s = cap_y / norm;
@@ -111,6 +117,15 @@ pub fn slide_anchor(kv: KelvinVoigt, y: &mut [f64; 2], capacity_n: f64, coupling
     }
 }
 
+/// Whether `(a, b)` is so far inside the circle of radius `cap` that `hypot(a, b) > cap` is
+/// certainly false, decided on the squares without `hypot`'s cost. The margin, a relative 1e-9
+/// of `cap²`, is far above the squares' rounding (a few 1e-16 relative) and `hypot`'s (one
+/// ulp); `cap > 1e-100` keeps `cap²` a normal number far above what underflow can take from the
+/// sum of squares. NaN or an overflowing square compares false: `hypot` decides.
+fn clearly_inside([a, b]: [f64; 2], cap: f64) -> bool {
+    cap > 1e-100 && a * a + b * b < (cap * cap) * (1.0 - 1e-9)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,6 +134,45 @@ mod tests {
         stiffness_n_per_m: 1e5,
         damping_n_s_per_m: 1e3,
     };
+
+    proptest::proptest! {
+        /// The squares' shortcut never keeps a force `hypot` would cap: at radii within a few
+        /// 1e-9 of the limit (on both sides of the margin) and within rounding of it, over
+        /// magnitudes from 1e-120 to 1e120 and all directions.
+        #[test]
+        fn the_squares_never_contradict_hypot(
+            angle in -4.0f64..4.0,
+            log_cap in -120.0f64..120.0,
+            rel in proptest::prop_oneof![-5e-9f64..5e-9, -1e-15f64..1e-15],
+        ) {
+            let cap = 10f64.powf(log_cap);
+            let r = cap * (1.0 + rel);
+            let f = [r * angle.cos(), r * angle.sin()];
+            if clearly_inside(f, cap) {
+                proptest::prop_assert!(f[0].hypot(f[1]) <= cap);
+            }
+        }
+    }
+
+    #[test]
+    fn the_squares_decide_well_inside_and_leave_the_rest_to_hypot() {
+        assert!(clearly_inside([3.0, 4.0], 5.0 * (1.0 + 2e-9)));
+        assert!(!clearly_inside([3.0, 4.0], 5.0));
+        // Within the margin `hypot` decides, even where the squares alone would not cap.
+        assert!(!clearly_inside([3.0, 4.0], 5.0 * (1.0 + 1e-12)));
+        assert!(!clearly_inside([f64::NAN, 0.0], 1.0));
+        assert!(!clearly_inside([1e200, 0.0], f64::INFINITY));
+        assert!(!clearly_inside([0.0, 0.0], 1e-101));
+        // The capped force is unchanged by the shortcut: sliding and sticking springs.
+        let (f, sat) = tangential(KV, [0.01, -0.02], [0.3, 0.1], 1e9, Coupling::Isotropic);
+        assert_eq!(
+            (f, sat),
+            (
+                [-(1e5 * 0.01 + 1e3 * 0.3), -(1e5 * -0.02 + 1e3 * 0.1)],
+                [false; 2]
+            )
+        );
+    }
 
     #[test]
     fn normal_force_is_kelvin_voigt_and_never_pulls() {
