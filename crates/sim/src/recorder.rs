@@ -36,7 +36,9 @@ pub trait Recorder {
     fn record(&mut self, sample: &SampleRow<'_>) -> Result<(), OutputError>;
     /// Called once when the run has ended, completed or diverged.
     fn finish(&mut self, summary: &Summary) -> Result<(), OutputError>;
-    /// Asked after every step: a recorder that has seen enough ends the run at the end of
+    /// Asked after a step that handed it a sample (and after the first step of each
+    /// [`Simulation::run_until`](crate::Simulation::run_until) call), so it must depend only
+    /// on what it was handed: a recorder that has seen enough ends the run at the end of
     /// that step, as [`RunStatus::Stuck`](crate::RunStatus::Stuck) for [`StopRequest::Stuck`]
     /// and as [`RunStatus::Decided`](crate::RunStatus::Decided) for [`StopRequest::Decided`].
     fn stop_request(&self) -> Option<StopRequest> {

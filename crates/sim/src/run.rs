@@ -178,6 +178,9 @@ pub struct Simulation<'m> {
     wall: Duration,
     /// Whether this simulation has begun its recorders (on its first `run` or `run_until`).
     recorders_begun: bool,
+    /// Whether the recorders were handed a sample, or are this `run_until` call's and not yet
+    /// asked, since they were last asked for a stop ([`Recorder::stop_request`]).
+    sampled_since_asked: bool,
     stop: Option<Arc<AtomicBool>>,
 }
 
@@ -323,6 +326,7 @@ impl<'m> Simulation<'m> {
             timer: StageTimer::new(settings.stage_timings),
             wall: Duration::ZERO,
             recorders_begun: false,
+            sampled_since_asked: false,
             stop: None,
             settings: settings.clone(),
             sys,
@@ -431,6 +435,8 @@ impl<'m> Simulation<'m> {
             }
             self.recorders_begun = true;
         }
+        // This call's recorders may differ from the last call's: ask them after its first step.
+        self.sampled_since_asked = true;
         if self.progress.first.is_none() {
             self.post_kinematics();
             let first = self.record(recorders)?;
@@ -445,7 +451,10 @@ impl<'m> Simulation<'m> {
             if self.progress.status.is_none() && self.stop_requested() {
                 self.progress.status = Some(RunStatus::Interrupted { t_s: self.state.t });
             }
+            // A recorder's request is a function of what it has been handed, so it is asked
+            // again only after a step that handed it a sample (or after the first).
             if self.progress.status.is_none()
+                && std::mem::take(&mut self.sampled_since_asked)
                 && let Some(request) = recorders.iter().find_map(|r| r.stop_request())
             {
                 let t_s = self.state.t;
@@ -629,6 +638,7 @@ impl<'m> Simulation<'m> {
         for r in recorders.iter_mut() {
             r.record(&row)?;
         }
+        self.sampled_since_asked = true;
         let p = &mut self.progress;
         p.last_residual = residual;
         p.max_residual = p.max_residual.max(residual.abs());

@@ -194,11 +194,12 @@ impl<'m> AssembledSystem<'m> {
         self.v.copy_from(&x.rows(0, nv));
         mb::config_rate(self.model, q, &self.v, dq);
         self.ws.set_time(self.model, t);
-        self.efforts.clear();
-        self.efforts.request_implicit_step(damping_step);
         let (supplied, dissipated) = if self.components.is_empty() {
+            // Nothing writes a bare mechanism's efforts: they stay the zeros they were made.
             (0.0, 0.0)
         } else {
+            self.efforts.clear();
+            self.efforts.request_implicit_step(damping_step);
             if !self.kinematics_of.matches(q, &self.v) {
                 let start = self.timer.start();
                 mb::forward_kinematics(self.model, q, &mut self.ws);
