@@ -3,6 +3,7 @@
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use roverdyn_spatial::SpatialInertia;
 
+use crate::joint_frame::JointFrame;
 use crate::model::NO_DOF;
 use crate::{
     Baumgarte, BodyId, BuildError, Joint, JointId, JointKind, JointSpec, LoopId, LoopSpec, Model,
@@ -257,6 +258,10 @@ impl ModelBuilder {
             baumgarte: self.baumgarte,
             body_names: order.iter().map(|&b| self.bodies[b].0.clone()).collect(),
             inertias: order.iter().map(|&b| self.bodies[b].1).collect(),
+            joint_frames: joints
+                .iter()
+                .map(|j| JointFrame::new(&j.kind, &j.x_pj))
+                .collect(),
             joints,
             loops,
             loop_row,

@@ -9,9 +9,8 @@ use crate::{Model, Workspace};
 /// (`S_W = Ad(X_WB) S_B`, at the world origin), and each body's inertia in the world.
 /// Stage: positions. `q` must have length `model.nq()`.
 pub fn forward_kinematics(model: &Model, q: &DVector<f64>, ws: &mut Workspace) {
-    for (i, joint) in model.joints.iter().enumerate() {
-        let x_jc = joint.kind.transform(q.rows(joint.q_offset, joint.nq()));
-        let x_pc = joint.x_pj * x_jc;
+    for (i, (joint, frame)) in model.joints.iter().zip(&model.joint_frames).enumerate() {
+        let x_pc = frame.x_pc(&joint.kind, q.rows(joint.q_offset, joint.nq()));
         let x_wb = match joint.parent {
             Some(p) => ws.x_wb[p.0] * x_pc,
             None => x_pc,

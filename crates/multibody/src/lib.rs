@@ -64,6 +64,7 @@ mod gravity_schedule;
 mod ids;
 mod jacobian;
 mod joint;
+mod joint_frame;
 mod kinematics;
 mod loop_constraints;
 mod loops;

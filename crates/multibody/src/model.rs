@@ -82,6 +82,8 @@ pub struct Model {
     pub(crate) inertias: Vec<SpatialInertia>,
     /// Inbound joint of each body (joint i moves body i), `[nbodies]`.
     pub(crate) joints: Vec<Joint>,
+    /// The fixed part of each joint's `X_PC(q)`, formed once, `[nbodies]`.
+    pub(crate) joint_frames: Vec<crate::joint_frame::JointFrame>,
     /// Loop closures, `[nloops]`.
     pub(crate) loops: Vec<LoopSpec>,
     /// First constraint row of each loop, `[nloops + 1]`.
