@@ -51,11 +51,13 @@ impl SpatialInertia {
     }
 
     /// Mass [kg].
+    #[inline]
     pub fn mass(&self) -> f64 {
         self.mass
     }
 
     /// First moment `m c` [kg·m].
+    #[inline]
     pub fn first_moment(&self) -> Vector3<f64> {
         self.first_moment
     }
@@ -70,6 +72,7 @@ impl SpatialInertia {
     }
 
     /// Rotational inertia about the frame origin [kg·m²].
+    #[inline]
     pub fn inertia_origin(&self) -> Matrix3<f64> {
         self.inertia_origin
     }
@@ -81,6 +84,7 @@ impl SpatialInertia {
     }
 
     /// The 6×6 matrix `[[I_o, ĥ], [ĥᵀ, m 1]]` acting on twists `[ω; v]`.
+    #[inline]
     pub fn matrix(&self) -> Matrix6<f64> {
         let h = skew(&self.first_moment);
         let mut m = Matrix6::zeros();
@@ -111,6 +115,7 @@ impl SpatialInertia {
 
     /// Re-expresses this inertia, given in B, in frame A, with `x_ab` the pose of B in A:
     /// `I_A = Ad(X_AB)^{-T} I_B Ad(X_AB)⁻¹`.
+    #[inline]
     pub fn transform(&self, x_ab: &Pose) -> SpatialInertia {
         let r = x_ab.rotation.matrix();
         let p = x_ab.translation;
@@ -136,6 +141,7 @@ impl SpatialInertia {
 
 impl Add for SpatialInertia {
     type Output = SpatialInertia;
+    #[inline]
     fn add(self, rhs: SpatialInertia) -> SpatialInertia {
         SpatialInertia {
             mass: self.mass + rhs.mass,
@@ -146,6 +152,7 @@ impl Add for SpatialInertia {
 }
 
 impl AddAssign for SpatialInertia {
+    #[inline]
     fn add_assign(&mut self, rhs: SpatialInertia) {
         *self = *self + rhs;
     }

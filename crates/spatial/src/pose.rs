@@ -24,6 +24,7 @@ impl Default for Pose {
 
 impl Pose {
     /// The identity transform.
+    #[inline]
     pub fn identity() -> Self {
         Self {
             rotation: Rotation3::identity(),
@@ -32,6 +33,7 @@ impl Pose {
     }
 
     /// A pose from a rotation and a translation.
+    #[inline]
     pub fn new(rotation: Rotation3<f64>, translation: Vector3<f64>) -> Self {
         Self {
             rotation,
@@ -45,6 +47,7 @@ impl Pose {
     }
 
     /// A pure translation.
+    #[inline]
     pub fn from_translation(translation: Vector3<f64>) -> Self {
         Self::new(Rotation3::identity(), translation)
     }
@@ -69,16 +72,19 @@ impl Pose {
     }
 
     /// Maps a point from B coordinates to A coordinates.
+    #[inline]
     pub fn transform_point(&self, p_b: &Vector3<f64>) -> Vector3<f64> {
         self.rotation * p_b + self.translation
     }
 
     /// Rotates a free vector from B coordinates to A coordinates.
+    #[inline]
     pub fn transform_vector(&self, v_b: &Vector3<f64>) -> Vector3<f64> {
         self.rotation * v_b
     }
 
     /// The adjoint map on twists: `V_A = Ad(X_AB) V_B`, `Ad = [[R, 0], [p̂R, R]]`.
+    #[inline]
     pub fn ad_twist(&self, v_b: &Twist) -> Twist {
         let w = self.rotation * v_b.angular();
         let v = self.rotation * v_b.linear() + self.translation.cross(&w);
@@ -86,6 +92,7 @@ impl Pose {
     }
 
     /// The inverse adjoint: `V_B = Ad(X_AB)⁻¹ V_A`, computed without forming the inverse pose.
+    #[inline]
     pub fn ad_twist_inv(&self, v_a: &Twist) -> Twist {
         let w_a = v_a.angular();
         let v = v_a.linear() - self.translation.cross(&w_a);
@@ -95,6 +102,7 @@ impl Pose {
 
     /// The co-adjoint map on wrenches: `F_A = Ad(X_AB)^{-T} F_B = [[R, p̂R], [0, R]] F_B`.
     /// It is dual to [`Pose::ad_twist`]: power is preserved.
+    #[inline]
     pub fn ad_wrench(&self, f_b: &Wrench) -> Wrench {
         let f = self.rotation * f_b.force();
         let t = self.rotation * f_b.torque() + self.translation.cross(&f);
@@ -102,6 +110,7 @@ impl Pose {
     }
 
     /// The inverse co-adjoint: `F_B = Ad(X_AB)ᵀ F_A`.
+    #[inline]
     pub fn ad_wrench_inv(&self, f_a: &Wrench) -> Wrench {
         let f_w = f_a.force();
         let t = f_a.torque() - self.translation.cross(&f_w);
@@ -135,6 +144,7 @@ impl Pose {
 impl Mul for Pose {
     type Output = Pose;
     /// Composition `X_AC = X_AB * X_BC`.
+    #[inline]
     fn mul(self, rhs: Pose) -> Pose {
         Pose::new(
             self.rotation * rhs.rotation,
@@ -146,6 +156,7 @@ impl Mul for Pose {
 impl Mul<&Pose> for &Pose {
     type Output = Pose;
     /// Composition `X_AC = X_AB * X_BC`.
+    #[inline]
     fn mul(self, rhs: &Pose) -> Pose {
         *self * *rhs
     }

@@ -17,6 +17,7 @@ const TINY_ANGLE_RAD: f64 = 1e-4;
 const SMALL_ANGLE_RAD: f64 = 0.1;
 
 /// The skew-symmetric matrix `â` with `â b = a × b`.
+#[inline]
 pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
