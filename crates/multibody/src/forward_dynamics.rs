@@ -154,6 +154,7 @@ fn dynamics_from_kinematics(
 }
 
 /// External wrenches must act on existing bodies and be finite.
+#[inline]
 pub(crate) fn check_wrenches(
     model: &Model,
     wrenches: &[ExternalWrench],
@@ -179,6 +180,7 @@ pub(crate) fn check_wrenches(
 }
 
 /// Dimension and finiteness checks of the dynamics inputs.
+#[inline]
 pub(crate) fn check_inputs(
     model: &Model,
     q: &DVector<f64>,

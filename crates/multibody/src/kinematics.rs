@@ -25,6 +25,7 @@ pub fn forward_kinematics(model: &Model, q: &DVector<f64>, ws: &mut Workspace) {
 
 /// Computes every body's spatial twist `V_WB_W = V_parent + Σ S_k v_k`.
 /// Stage: velocities; needs [`forward_kinematics`] first.
+#[inline]
 pub fn forward_velocities(model: &Model, v: &DVector<f64>, ws: &mut Workspace) {
     for (i, joint) in model.joints.iter().enumerate() {
         let mut twist = joint.parent.map_or(Twist::zero(), |p| ws.v_w[p.0]);

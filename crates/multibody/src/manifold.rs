@@ -16,6 +16,7 @@ fn quaternion_at(q: &DVector<f64>, o: usize) -> UnitQuaternion<f64> {
 
 /// The configuration rate in tangent coordinates: `q̇` for 1-DoF joints, `(R v_B, ω_B)` for a
 /// free joint with twist `v = [ω_B; v_B]`, zero for locked DoFs. `out` has length nv.
+#[inline]
 pub fn config_rate(model: &Model, q: &DVector<f64>, v: &DVector<f64>, out: &mut DVector<f64>) {
     for joint in &model.joints {
         let (qo, vo) = (joint.q_offset, joint.v_offset);
@@ -39,6 +40,7 @@ pub fn config_rate(model: &Model, q: &DVector<f64>, v: &DVector<f64>, out: &mut 
 
 /// The retraction `out = q ⊕ dq`: `q + dq` for 1-DoF joints; `p + δp` and `R exp(δθ)` with the
 /// quaternion renormalised for free joints. `out` has length nq and may not alias `q`.
+#[inline]
 pub fn retract(model: &Model, q: &DVector<f64>, dq: &DVector<f64>, out: &mut DVector<f64>) {
     for joint in &model.joints {
         let (qo, vo) = (joint.q_offset, joint.v_offset);
@@ -63,6 +65,7 @@ pub fn retract(model: &Model, q: &DVector<f64>, dq: &DVector<f64>, out: &mut DVe
 
 /// The RKMK correction `out = dexp⁻¹(dq) rate`: for a free joint's rotation part
 /// `J_r⁻¹(δθ) ω` (see `roverdyn_spatial::so3_dexp_inv`), the identity everywhere else.
+#[inline]
 pub fn dexp_inv(model: &Model, dq: &DVector<f64>, rate: &DVector<f64>, out: &mut DVector<f64>) {
     out.copy_from(rate);
     for joint in model.joints.iter().filter(|j| j.kind == JointKind::Free) {

@@ -57,6 +57,7 @@ pub fn stop_energy(stop: &JointStop, q: f64) -> f64 {
 
 /// Writes the passive generalised forces (damping `−c q̇` plus stop forces) into `out`
 /// (length nv) and returns the dissipated powers.
+#[inline]
 pub fn passive_forces(
     model: &Model,
     q: &DVector<f64>,

@@ -67,6 +67,7 @@ pub(crate) fn twist_from_world(x_wf: &Pose, v: &Twist, expressed: Expressed) -> 
 }
 
 /// Sums the external wrenches per body, in the world at the world origin (needs kinematics).
+#[inline]
 pub(crate) fn accumulate_external_wrenches(
     model: &Model,
     wrenches: &[ExternalWrench],
@@ -153,6 +154,7 @@ impl PowerBalance {
 
 /// Power into the mechanism through the frame ports `wrenches` [W], with kinematics and twists
 /// of the current state already in `ws`.
+#[inline]
 pub fn frame_port_power(wrenches: &[ExternalWrench], ws: &Workspace) -> f64 {
     wrenches
         .iter()
