@@ -51,11 +51,13 @@ impl SpatialInertia {
     }
 
     /// Mass [kg].
+    #[inline]
     pub fn mass(&self) -> f64 {
         self.mass
     }
 
     /// First moment `m c` [kg·m].
+    #[inline]
     pub fn first_moment(&self) -> Vector3<f64> {
         self.first_moment
     }
@@ -70,6 +72,7 @@ impl SpatialInertia {
     }
 
     /// Rotational inertia about the frame origin [kg·m²].
+    #[inline]
     pub fn inertia_origin(&self) -> Matrix3<f64> {
         self.inertia_origin
     }
@@ -138,6 +141,7 @@ impl SpatialInertia {
 
 impl Add for SpatialInertia {
     type Output = SpatialInertia;
+    #[inline]
     fn add(self, rhs: SpatialInertia) -> SpatialInertia {
         SpatialInertia {
             mass: self.mass + rhs.mass,
@@ -148,6 +152,7 @@ impl Add for SpatialInertia {
 }
 
 impl AddAssign for SpatialInertia {
+    #[inline]
     fn add_assign(&mut self, rhs: SpatialInertia) {
         *self = *self + rhs;
     }

@@ -24,6 +24,7 @@ impl Default for Pose {
 
 impl Pose {
     /// The identity transform.
+    #[inline]
     pub fn identity() -> Self {
         Self {
             rotation: Rotation3::identity(),
@@ -32,6 +33,7 @@ impl Pose {
     }
 
     /// A pose from a rotation and a translation.
+    #[inline]
     pub fn new(rotation: Rotation3<f64>, translation: Vector3<f64>) -> Self {
         Self {
             rotation,
@@ -45,6 +47,7 @@ impl Pose {
     }
 
     /// A pure translation.
+    #[inline]
     pub fn from_translation(translation: Vector3<f64>) -> Self {
         Self::new(Rotation3::identity(), translation)
     }
