@@ -12,7 +12,8 @@
 //!   then Newton).
 //! - [`project`]: closest-point projection by Newton, warm-started (tracking method b).
 //! - [`sphere_contact`]: the same pair for a sphere wheel, by projecting its centre (closed
-//!   form on planes; on a horizontal plane the whole record too, `sphere_on_plane`).
+//!   form on planes; on a horizontal plane the whole record too, `sphere_on_plane`; elsewhere the
+//!   sphere's half of the record, `sphere_on_surface`).
 //! - [`point_foot`]: the foot of the perpendicular from a point (a sphere's centre), shared by
 //!   sphere wheels and the contact spheres of other bodies.
 //! - [`contact_rate`]: Montana's contact equations generalised to separated surfaces
@@ -26,6 +27,7 @@ mod pair;
 mod point_foot;
 mod sphere_contact;
 mod sphere_on_plane;
+mod sphere_on_surface;
 mod wheel_contacts;
 
 pub use closest_point::{ProjectionOptions, project, project_settled};

@@ -10,11 +10,12 @@
 //! tracked pair may switch between them.
 
 use super::closest_point::ProjectionOptions;
-use super::pair::{ContactSolution, PairGeometry, solution};
+use super::pair::ContactSolution;
 use super::point_foot::{foot_by_newton, inclined_gradient, plane_foot};
 use super::sphere_on_plane::sphere_on_plane;
-use crate::GeometryError;
+use super::sphere_on_surface::sphere_on_surface;
 use crate::shapes::{EnvironmentSurface, WheelSurface};
+use crate::{GeometryError, LocalGeometry};
 use roverdyn_spatial::Pose;
 
 /// `|sin latitude|` above which the sphere point is too close to a pole of its latitude-longitude
@@ -37,7 +38,7 @@ pub fn sphere_contact(
     warm_uv1: Option<[f64; 2]>,
     opts: &ProjectionOptions,
 ) -> Option<Result<(ContactSolution, bool), GeometryError>> {
-    let WheelSurface::Sphere(_) = wheel else {
+    let WheelSurface::Sphere(sphere) = wheel else {
         return None;
     };
     let c = x_12.translation;
@@ -62,18 +63,16 @@ pub fn sphere_contact(
         return None;
     }
     let (theta, phi) = (d.z.asin(), d.y.atan2(d.x));
-    let sol = match (env, wheel) {
+    let sol = match env {
         // The common case in closed form, the same numbers without the AD geometries.
-        (EnvironmentSurface::Plane(p), WheelSurface::Sphere(s)) => {
-            sphere_on_plane(p, s, x_12, uv1, [theta, phi])
-        }
+        EnvironmentSurface::Plane(p) => sphere_on_plane(p, sphere, x_12, uv1, [theta, phi]),
         // The foot's geometry is the environment's at uv1, unless a periodic parameter wraps
-        // differently when evaluated again.
+        // differently when evaluated again; the sphere's half in closed form.
         _ => match foot.filter(|g| g.outward_again(env)) {
-            Some(g) => PairGeometry::with_g1(g, wheel, x_12, [theta, phi]),
-            None => PairGeometry::eval(env, wheel, x_12, uv1, [theta, phi]),
-        }
-        .map(|pg| solution(&pg, 0)),
+            Some(g) => sphere_on_surface(&g, sphere, x_12, [theta, phi]),
+            None => LocalGeometry::outward(env, uv1[0], uv1[1])
+                .and_then(|g| sphere_on_surface(&g, sphere, x_12, [theta, phi])),
+        },
     };
     // As the projection does: a pair whose relative curvature is not positive (a pit tighter
     // than the wheel) is not a locally unique closest pair; the general search decides.
@@ -87,6 +86,7 @@ pub fn sphere_contact(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::pair::{PairGeometry, solution};
     use crate::contact::project;
     use crate::terrain::{InclinedPlane, Plane};
     use crate::wheel::Sphere;
@@ -275,7 +275,8 @@ mod tests {
     #[test]
     fn the_record_is_the_one_built_from_scratch_at_its_parameters() {
         // The foot's geometry is reused for the record: the same bits as evaluating both
-        // surfaces again at the solution's parameters.
+        // surfaces again at the solution's parameters, but for the relative curvature,
+        // κ₁,min + 1/r in closed form (`sphere_on_surface`), the AD pair's to round-off.
         let wheel = WheelSurface::Sphere(Sphere { radius_m: 0.2 });
         let opts = ProjectionOptions::default();
         for env in curved() {
@@ -285,7 +286,13 @@ mod tests {
                     .unwrap()
                     .unwrap();
                 let pg = PairGeometry::eval(&env, &wheel, &x, a.coords.uv1, a.coords.uv2);
-                assert_eq!(solution(&pg.unwrap(), 0), a, "{env:?}");
+                let b = solution(&pg.unwrap(), 0);
+                assert!((a.relative_curvature_min - b.relative_curvature_min).abs() < 1e-12 / 0.2);
+                let exact = ContactSolution {
+                    relative_curvature_min: b.relative_curvature_min,
+                    ..a
+                };
+                assert_eq!(exact, b, "{env:?}");
             }
         }
     }

@@ -30,35 +30,28 @@ pub(crate) fn sphere_on_plane(
     uv1: [f64; 2],
     theta_phi: [f64; 2],
 ) -> Result<ContactSolution, GeometryError> {
-    let (pd, sd) = (plane.domain(), sphere.domain());
-    let (pn, sn) = (Surface::name(plane), sphere.name());
+    let pd = plane.domain();
+    let pn = Surface::name(plane);
     let u1 = [
         pd.u.normalize(uv1[0], pn, "u")?,
         pd.v.normalize(uv1[1], pn, "v")?,
     ];
-    let theta = sd.u.normalize(theta_phi[0], sn, "u")?;
-    let phi = sd.v.normalize(theta_phi[1], sn, "v")?;
     // The plane's point as its height function forms it: h(x, y) = x · 0 + h.
     let p1 = Vector3::new(u1[0], u1[1], u1[0] * 0.0 + plane.height_m);
-    // One sine and cosine of each angle serve the frame and the point (`Sphere::point` forms
-    // the point from `f64::sin_cos` too, so its numbers are these).
-    let sc = (theta.sin_cos(), phi.sin_cos());
-    let frame2_s = sphere_frame(sphere.radius_m, sc, theta, phi)?;
-    let r = x_12.rotation;
-    let frame2 = r.matrix() * frame2_s;
-    let p2 = x_12.transform_point(&sphere_point(sphere.radius_m, sc));
+    let PlacedSphere { uv2, frame2, p2 } = placed_sphere(sphere, x_12, theta_phi)?;
     let z1 = Vector3::z();
     let d = (p2 - p1).dot(&z1);
-    let x2 = r * frame2_s.column(0).into_owned();
+    let x2 = frame2.column(0).into_owned();
     let psi = (-x2.dot(&Vector3::y())).atan2(x2.dot(&Vector3::x()));
-    let finite = frame2.iter().chain(p2.iter()).all(|c| c.is_finite()) && d.is_finite();
-    if !finite {
-        return Err(GeometryError::NonFinite { what: sn });
+    if !d.is_finite() {
+        return Err(GeometryError::NonFinite {
+            what: sphere.name(),
+        });
     }
     Ok(ContactSolution {
         coords: ContactCoords {
             uv1: u1,
-            uv2: [theta, phi],
+            uv2,
             psi_rad: psi,
             distance_m: d,
         },
@@ -66,6 +59,42 @@ pub(crate) fn sphere_on_plane(
         frame2: Pose::new(Rotation3::from_matrix_unchecked(frame2), p2),
         relative_curvature_min: 1.0 / sphere.radius_m,
         iterations: 0,
+    })
+}
+
+/// The sphere's half of a closest-pair record, placed in frame 1.
+pub(super) struct PlacedSphere {
+    /// The sphere's parameters (θ, φ), normalized.
+    pub uv2: [f64; 2],
+    /// Its outward Gauss frame at them, in frame 1.
+    pub frame2: Matrix3<f64>,
+    /// Its point there, in frame 1 \[m\].
+    pub p2: Vector3<f64>,
+}
+
+/// The sphere at `x_12` at its parameters `theta_phi`, with the numbers of its AD local
+/// geometry placed by `x_12` (`pair::transformed`); an error where that geometry is one
+/// (a parameter off its domain, a pole, a non-finite frame or point).
+pub(super) fn placed_sphere(
+    sphere: &Sphere,
+    x_12: &Pose,
+    theta_phi: [f64; 2],
+) -> Result<PlacedSphere, GeometryError> {
+    let (sd, sn) = (sphere.domain(), sphere.name());
+    let theta = sd.u.normalize(theta_phi[0], sn, "u")?;
+    let phi = sd.v.normalize(theta_phi[1], sn, "v")?;
+    // One sine and cosine of each angle serve the frame and the point (`Sphere::point` forms
+    // the point from `f64::sin_cos` too, so its numbers are these).
+    let sc = (theta.sin_cos(), phi.sin_cos());
+    let frame2 = x_12.rotation.matrix() * sphere_frame(sphere.radius_m, sc, theta, phi)?;
+    let p2 = x_12.transform_point(&sphere_point(sphere.radius_m, sc));
+    if !frame2.iter().chain(p2.iter()).all(|c| c.is_finite()) {
+        return Err(GeometryError::NonFinite { what: sn });
+    }
+    Ok(PlacedSphere {
+        uv2: [theta, phi],
+        frame2,
+        p2,
     })
 }
 
