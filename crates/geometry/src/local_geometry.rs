@@ -17,6 +17,7 @@
 //! Montana's contact equations use.
 
 use crate::GeometryError;
+use crate::jet::SurfaceJet;
 use crate::surface::{Orientation, Surface};
 use crate::symmetric_eigen2::symmetric_eigenvalues;
 use nalgebra::{Matrix2, Matrix3, RowVector2, Vector2, Vector3};
@@ -87,6 +88,17 @@ impl LocalGeometry {
             && keeps(&dom.v, self.uv[1])
     }
 
+    /// The outward geometry at parameters (u, v) already normalised into the surface's domain,
+    /// from the surface's jet `j` there (a caller that has the jet need not evaluate it again).
+    pub fn outward_from_jet<S: Surface + ?Sized>(
+        s: &S,
+        u: f64,
+        v: f64,
+        j: &SurfaceJet,
+    ) -> Result<Self, GeometryError> {
+        Self::from_jet(s.name(), u, v, j, s.orientation() == Orientation::Inward)
+    }
+
     fn compute<S: Surface + ?Sized>(
         s: &S,
         u: f64,
@@ -97,7 +109,16 @@ impl LocalGeometry {
         let name = s.name();
         let u = dom.u.normalize(u, name, "u")?;
         let v = dom.v.normalize(v, name, "v")?;
-        let j = s.jet(u, v);
+        Self::from_jet(name, u, v, &s.jet(u, v), swapped)
+    }
+
+    fn from_jet(
+        name: &'static str,
+        u: f64,
+        v: f64,
+        j: &SurfaceJet,
+        swapped: bool,
+    ) -> Result<Self, GeometryError> {
         // Frame parameter order s = (s0, s1): a = ∂g/∂s0, b = ∂g/∂s1.
         let (a, b, aa, ab, bb) = if swapped {
             (j.gv, j.gu, j.gvv, j.guv, j.guu)

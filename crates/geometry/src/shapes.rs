@@ -3,7 +3,7 @@
 
 use crate::GeometryError;
 use crate::dem::ElevationMap;
-use crate::jet::SurfaceJet;
+use crate::jet::{HeightJet, SurfaceJet};
 use crate::obstacle::Superellipsoid;
 use crate::surface::{CurvatureBounds, Domain, Orientation, Scalar, Surface};
 use crate::terrain::{FormulaTerrain, GaussianHills, InclinedPlane, Plane, Sinusoid};
@@ -67,6 +67,21 @@ dispatch_surface!(EnvironmentSurface {
 });
 
 impl EnvironmentSurface {
+    /// The terrain's height jet (h, ∇h, ∇²h) at (x, y), already normalised into its domain;
+    /// `None` for an obstacle, which is not a height field.
+    pub fn height_jet(&self, x: f64, y: f64) -> Option<HeightJet> {
+        use crate::surface::HeightField;
+        match self {
+            EnvironmentSurface::Plane(s) => Some(s.height_jet(x, y)),
+            EnvironmentSurface::InclinedPlane(s) => Some(s.height_jet(x, y)),
+            EnvironmentSurface::Sinusoid(s) => Some(s.height_jet(x, y)),
+            EnvironmentSurface::GaussianHills(s) => Some(s.height_jet(x, y)),
+            EnvironmentSurface::Formula(s) => Some(s.height_jet(x, y)),
+            EnvironmentSurface::Dem(s) => Some(s.height_jet(x, y)),
+            EnvironmentSurface::Obstacle(_) => None,
+        }
+    }
+
     /// The terrain's height h(x, y) \[m\] at a point of its domain: every terrain is a height
     /// field z = h(x, y), parametrised by (u, v) = (x, y). An obstacle is not a height field,
     /// and a point outside a DEM's extent has no height: both are errors.

@@ -15,12 +15,14 @@
 //!   form on planes; on a horizontal plane the whole record too, `sphere_on_plane`; elsewhere the
 //!   sphere's half of the record, `sphere_on_surface`).
 //! - [`point_foot`]: the foot of the perpendicular from a point (a sphere's centre), shared by
-//!   sphere wheels and the contact spheres of other bodies.
+//!   sphere wheels and the contact spheres of other bodies (on a terrain by Newton on its
+//!   height jet alone, `height_field_foot`).
 //! - [`contact_rate`]: Montana's contact equations generalised to separated surfaces
 //!   (Visser, Stramigioli & Heemskerk 2002), tracking method a.
 //! - [`WheelContacts`]: one wheel against a terrain and any number of obstacles (seed B.3).
 
 mod closest_point;
+mod height_field_foot;
 mod initial_contact;
 mod kinematics;
 mod pair;

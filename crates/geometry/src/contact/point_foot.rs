@@ -7,6 +7,7 @@
 //! along the outward normal at the foot is then `(c − foot)·n` (negative inside).
 
 use super::closest_point::ProjectionOptions;
+use super::height_field_foot::height_field_foot;
 use crate::LocalGeometry;
 use crate::shapes::EnvironmentSurface;
 use crate::terrain::InclinedPlane;
@@ -100,14 +101,29 @@ pub(super) fn plane_foot(
     ([foot.x, foot.y], n)
 }
 
+/// The foot from `c` by Newton from `uv1`: on a height field in its own parameters from the
+/// height jet alone ([`height_field_foot`]), on an obstacle on the Gauss frame ([`frame_foot`]).
+/// Returns the local geometry at the foot, and whether it is settled: Newton started from the
+/// foot's own parameters would return this same geometry, bit for bit (so a caller whose next
+/// warm start is the foot may keep the answer).
+pub(super) fn foot_by_newton(
+    env: &EnvironmentSurface,
+    c: Vector3<f64>,
+    uv1: [f64; 2],
+    opts: &ProjectionOptions,
+) -> Option<(LocalGeometry, bool)> {
+    match env {
+        EnvironmentSurface::Obstacle(_) => frame_foot(env, c, uv1, opts),
+        _ => height_field_foot(env, c, uv1, opts),
+    }
+}
+
 /// Newton on `r = (x₁·D, y₁·D) = 0`, `D = c − g₁`: the first two rows of the projection's
 /// system with the sphere's centre in place of its surface point, so its Jacobian (from the
 /// same AD frame derivatives) is `∂ₖx₁·D − x₁·∂ₖg₁`, `∂ₖy₁·D − y₁·∂ₖg₁`. Steps are limited to
-/// `max_step_m` and convergence is the projection's step tolerance. Returns the local geometry
-/// at the foot, and whether it is settled: Newton started from the foot's own parameters
-/// would return this same geometry, bit for bit (so a caller whose next warm start is the foot
-/// may keep the answer).
-pub(super) fn foot_by_newton(
+/// `max_step_m` and convergence is the projection's step tolerance. Returns what
+/// [`foot_by_newton`] returns.
+pub(super) fn frame_foot(
     env: &EnvironmentSurface,
     c: Vector3<f64>,
     uv1: [f64; 2],
