@@ -42,8 +42,9 @@ use crate::sampling::{Reading, push_signals_or_nan, sample_readings, stored_ener
 use crate::tracked_coords::{self, COORD_STATES};
 use nalgebra::{DVector, Vector3};
 use roverdyn_geometry::contact::{
-    ContactCoords, ContactSolution, InitialContactOptions, ProjectionOptions, TrackingMethod,
-    contact_rate, foot_in_closed_form, initial_contact, project_settled, sphere_contact,
+    ContactCoords, ContactSolution, FootJet, InitialContactOptions, ProjectionOptions,
+    TrackingMethod, contact_rate, foot_in_closed_form, initial_contact, project_settled,
+    sphere_contact_with,
 };
 use roverdyn_geometry::shapes::{EnvironmentSurface, WheelSurface};
 use roverdyn_geometry::{GeometryError, Surface};
@@ -128,6 +129,10 @@ struct Located {
     input: ContactInput,
     /// How the closest pair depended on the warm start.
     warm: WarmUse,
+    /// The terrain's height jet at the closest pair's environment parameters, which the
+    /// after-step writes as the next warm start: the next solve from there reads it instead of
+    /// evaluating it (`sphere_contact_with`; `None` where no foot was solved on a terrain).
+    foot_jet: Option<FootJet>,
 }
 
 /// How a located pair depended on its warm start, and so which warm start may reuse it.
@@ -517,8 +522,8 @@ impl WheelContact {
         out.clear();
         let x_ws = self.port.pose(view.ws);
         let v_wb_w = *view.ws.body_twist(self.port.body);
-        for p in &self.pairs {
-            out.push(self.read_pair(p, &x_ws, &v_wb_w, states)?);
+        for (k, p) in self.pairs.iter().enumerate() {
+            out.push(self.read_pair(k, p, &x_ws, &v_wb_w, states)?);
         }
         Ok(())
     }
@@ -529,14 +534,20 @@ impl WheelContact {
         p: &Pair,
         x_es: &Pose,
         discrete: &[f64],
-    ) -> Result<(ContactSolution, WarmUse), GeometryError> {
+        known: Option<&FootJet>,
+    ) -> Result<(ContactSolution, WarmUse, Option<FootJet>), GeometryError> {
         let warm = tracked_coords::read(&discrete[p.warm_offset..p.warm_offset + COORD_STATES]);
         // A sphere wheel's closest pair is its centre's projection (in closed form on a plane):
         // the projection's answer at a fraction of the cost.
         let warm_uv1 = warm.map(|w| w.uv1);
-        if let Some(Ok((solved, settled))) =
-            sphere_contact(&p.surface, &self.wheel, x_es, warm_uv1, &self.projection)
-        {
+        if let Some(Ok((solved, settled, jet))) = sphere_contact_with(
+            &p.surface,
+            &self.wheel,
+            x_es,
+            warm_uv1,
+            known,
+            &self.projection,
+        ) {
             let warm_use = if foot_in_closed_form(&p.surface) {
                 WarmUse::Unread
             } else if settled {
@@ -544,14 +555,14 @@ impl WheelContact {
             } else {
                 WarmUse::Read
             };
-            return Ok((solved, warm_use));
+            return Ok((solved, warm_use, jet));
         }
         // From here on the path taken depends on the warm start, if only on its absence.
         let global = || initial_contact(&*p.surface, &self.wheel, x_es, &self.search);
         // Before the first accepted step the closest pair at the initial pose is the warm
         // start: the global search costs milliseconds, a projection microseconds.
         let Some(w) = warm else {
-            return global().map(|s| (s, WarmUse::Read));
+            return global().map(|s| (s, WarmUse::Read, None));
         };
         // A sphere wheel came here because its Newton foot failed, which may depend on the
         // warm start; for other wheels (and on planes) the shortcut declined whatever it was.
@@ -565,11 +576,11 @@ impl WheelContact {
             w.uv2,
             &self.projection,
         ) {
-            Ok((s, true)) if declined_anyway => Ok((s, WarmUse::Settled)),
-            Ok((s, _)) => Ok((s, WarmUse::Read)),
+            Ok((s, true)) if declined_anyway => Ok((s, WarmUse::Settled, None)),
+            Ok((s, _)) => Ok((s, WarmUse::Read, None)),
             // A lost track (a jump across a ridge, a parameter at its domain edge) falls back
             // to the global search, which is again a function of the pose alone.
-            Err(_) => global().map(|s| (s, WarmUse::Read)),
+            Err(_) => global().map(|s| (s, WarmUse::Read, None)),
         }
     }
 
@@ -615,12 +626,14 @@ impl WheelContact {
 
     /// Where the pair touches and how the wheel moves there, into `out`: the contact
     /// coordinates, the contact kinematics and the model input, without the model's forces.
+    /// `known` is a terrain jet the closest pair may read (the last after-step's, `Located`).
     fn locate_pair(
         &self,
         p: &Pair,
         x_ws: &Pose,
         v_wb_w: &Twist,
         states: ComponentStates<'_>,
+        known: Option<&FootJet>,
         out: &mut Located,
     ) -> Result<(), ContactError> {
         let geo = |source| ContactError::Geometry {
@@ -633,15 +646,17 @@ impl WheelContact {
             .and_then(|o| tracked_coords::read(&states.continuous[o..o + COORD_STATES]));
         // The environment's outward normal and Gauss x axis at its point: a projection has just
         // computed them (its solution's frame 1); tracked coordinates need them evaluated.
-        let (coords, env_frame, warm) = match tracked {
+        let (coords, env_frame, warm, foot_jet) = match tracked {
             Some(c) => {
                 let g1 = roverdyn_geometry::LocalGeometry::outward(&*p.surface, c.uv1[0], c.uv1[1])
                     .map_err(geo)?;
-                (c, g1.frame, WarmUse::Unread)
+                (c, g1.frame, WarmUse::Unread, None)
             }
             None => {
-                let (s, warm) = self.closest_pair(p, &x_es, states.discrete).map_err(geo)?;
-                (s.coords, *s.frame1.rotation.matrix(), warm)
+                let (s, warm, jet) = self
+                    .closest_pair(p, &x_es, states.discrete, known)
+                    .map_err(geo)?;
+                (s.coords, *s.frame1.rotation.matrix(), warm, jet)
             }
         };
         let wheel_point_s = self.wheel.point(coords.uv2[0], coords.uv2[1]);
@@ -673,19 +688,24 @@ impl WheelContact {
             kinematics: kin,
             input,
             warm,
+            foot_jet,
         };
         Ok(())
     }
 
+    /// Pair `k` (`p`) located and its model evaluated; the closest pair may read the terrain
+    /// jet the last after-step kept for it (a pure function of the parameters' bits).
     fn read_pair(
         &self,
+        k: usize,
         p: &Pair,
         x_ws: &Pose,
         v_wb_w: &Twist,
         states: ComponentStates<'_>,
     ) -> Result<PairReading, ContactError> {
         let mut located = Located::default();
-        self.locate_pair(p, x_ws, v_wb_w, states, &mut located)?;
+        let known = self.adopted.get(k).and_then(|s| s.at.foot_jet.as_ref());
+        self.locate_pair(p, x_ws, v_wb_w, states, known, &mut located)?;
         Ok(self.interact(p, &located, states))
     }
 
@@ -880,7 +900,7 @@ impl WheelContact {
                     Some(at) => Ok(self.interact(p, at, states)),
                     None => {
                         solves += 1;
-                        self.read_pair(p, &x_ws, &v_wb_w, states)
+                        self.read_pair(k, p, &x_ws, &v_wb_w, states)
                     }
                 };
                 match reading {
@@ -1071,7 +1091,16 @@ impl Component for WheelContact {
         sinkages.clear();
         self.solves += self.pairs.len() as u64;
         for (p, slot) in self.pairs.iter().zip(adopted.iter_mut()) {
-            let located = self.locate_pair(p, &x_ws, &v_wb_w, states.as_ref(), &mut slot.at);
+            // The last after-step's jet, kept beside the warm start it wrote.
+            let known = slot.at.foot_jet;
+            let located = self.locate_pair(
+                p,
+                &x_ws,
+                &v_wb_w,
+                states.as_ref(),
+                known.as_ref(),
+                &mut slot.at,
+            );
             if located.is_err() {
                 adopted.iter_mut().for_each(|s| s.valid = false);
                 self.sinkages = sinkages;

@@ -31,15 +31,28 @@ use nalgebra::Vector3;
 /// of solving again.
 const POLISH: usize = 2;
 
+/// A height field's jet at parameters `uv` (normalised into its domain), kept by a caller
+/// whose next warm start is `uv`: the jet is a pure function of the field and the parameters'
+/// bits, so Newton starting there need not evaluate it again.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FootJet {
+    /// The parameters (x, y) \[m\].
+    pub uv: [f64; 2],
+    /// The field's height jet there.
+    pub jet: HeightJet,
+}
+
 /// The foot from `c` on the height field `env` (a terrain: `None` for an obstacle), by Newton
-/// from `uv1`: the local geometry there and whether it is settled. `None` if Newton does not
-/// converge, meets a singular Hessian or leaves the field's domain.
+/// from `uv1`, reading `known`'s jet instead of evaluating it where the parameters have its
+/// bits: the local geometry there, whether it is settled, and the jet at the answer. `None` if
+/// Newton does not converge, meets a singular Hessian or leaves the field's domain.
 pub(super) fn height_field_foot(
     env: &EnvironmentSurface,
     c: Vector3<f64>,
     uv1: [f64; 2],
+    known: Option<&FootJet>,
     opts: &ProjectionOptions,
-) -> Option<(LocalGeometry, bool)> {
+) -> Option<(LocalGeometry, bool, FootJet)> {
     let (dom, name) = (env.domain(), env.name());
     let mut uv = uv1;
     let mut below_tolerance = 0;
@@ -48,7 +61,10 @@ pub(super) fn height_field_foot(
             dom.u.normalize(uv[0], name, "u").ok()?,
             dom.v.normalize(uv[1], name, "v").ok()?,
         ];
-        let jet = env.height_jet(at[0], at[1])?;
+        let jet = match known {
+            Some(k) if same_bits(k.uv, at) => k.jet,
+            _ => env.height_jet(at[0], at[1])?,
+        };
         let (next, len) = height_step(c, at, &jet, opts)?;
         if len < opts.step_tolerance_m {
             let settled = same_bits(next, at);
@@ -59,7 +75,7 @@ pub(super) fn height_field_foot(
                     at[1],
                     &jet.surface_jet(at[0], at[1]),
                 );
-                return Some((g.ok()?, settled));
+                return Some((g.ok()?, settled, FootJet { uv: at, jet }));
             }
             below_tolerance += 1;
         }
@@ -148,7 +164,7 @@ mod tests {
             Vector3::new(0.5, 0.5, 0.05),
         ] {
             let foot = c - (c - Vector3::new(0.0, 0.0, h0)).dot(&n) * n;
-            let (g, _) = height_field_foot(&env, c, [c.x, c.y], &opts).unwrap();
+            let (g, _, _) = height_field_foot(&env, c, [c.x, c.y], None, &opts).unwrap();
             assert!((g.p - foot).norm() < 1e-12, "{c}: {} vs {foot}", g.p);
             assert!((g.normal() - n).norm() < 1e-12);
         }
@@ -171,7 +187,8 @@ mod tests {
             let p = Vector3::new(x, y, k * (x * x + y * y));
             let n = Vector3::new(-2.0 * k * x, -2.0 * k * y, 1.0).normalize();
             let c = p + s * n;
-            let (g, _) = height_field_foot(&env, c, [c.x + 0.02, c.y - 0.03], &opts).unwrap();
+            let (g, _, _) =
+                height_field_foot(&env, c, [c.x + 0.02, c.y - 0.03], None, &opts).unwrap();
             assert!((g.p - p).norm() < 1e-12, "({x}, {y}, {s}): {} vs {p}", g.p);
         }
     }
@@ -211,15 +228,16 @@ mod tests {
                     0.1 + 0.03 * (t * 0.5).sin(),
                 );
                 let warm = [c.x + 0.03, c.y - 0.03];
-                let (a, is_settled) = height_field_foot(env, c, warm, &opts).unwrap();
+                let (a, is_settled, jet) = height_field_foot(env, c, warm, None, &opts).unwrap();
                 let (b, _) = super::super::point_foot::frame_foot(env, c, warm, &opts).unwrap();
                 assert!((a.p - b.p).norm() < 1e-12, "{env:?} from {c}");
                 assert!((a.normal() - b.normal()).norm() < 1e-12);
+                assert_eq!(jet.uv, a.uv);
                 total += 1;
                 if is_settled {
                     settled += 1;
-                    let again = height_field_foot(env, c, a.uv, &opts).unwrap();
-                    assert_eq!(again, (a, true), "{env:?} from {c}");
+                    let again = height_field_foot(env, c, a.uv, None, &opts).unwrap();
+                    assert_eq!(again, (a, true, jet), "{env:?} from {c}");
                 }
             }
         }
@@ -230,12 +248,39 @@ mod tests {
     }
 
     #[test]
+    fn a_known_jet_changes_no_bit_and_is_read_only_at_its_own_parameters() {
+        // The answer and its jet from a warm start, then the next solve (the centre moved
+        // 50 µm, as in one rover step) with that jet known: the same bits as evaluating it, and
+        // a jet known at other parameters (here a wrong one) is never read.
+        let env = dem_of(|x, y| 0.05 * (2.0 * x).sin() * (1.5 * y).cos());
+        let opts = ProjectionOptions::default();
+        for c in [Vector3::new(0.3, -0.4, 0.2), Vector3::new(-1.0, 0.6, 0.15)] {
+            let (first, _, jet) = height_field_foot(&env, c, [c.x, c.y], None, &opts).unwrap();
+            let moved = c + Vector3::new(5e-5, -2e-5, 1e-6);
+            let fresh = height_field_foot(&env, moved, first.uv, None, &opts).unwrap();
+            let memo = height_field_foot(&env, moved, first.uv, Some(&jet), &opts).unwrap();
+            assert_eq!(memo, fresh);
+            let elsewhere = FootJet {
+                uv: [first.uv[0] + 1e-3, first.uv[1]],
+                jet: HeightJet {
+                    h_m: 5.0,
+                    ..jet.jet
+                },
+            };
+            let ignored = height_field_foot(&env, moved, first.uv, Some(&elsewhere), &opts);
+            assert_eq!(ignored.unwrap(), fresh);
+        }
+    }
+
+    #[test]
     fn off_the_dem_or_on_an_obstacle_there_is_no_foot() {
         let env = dem_of(|x, y| 0.1 * x * y);
         let opts = ProjectionOptions::default();
-        assert!(height_field_foot(&env, Vector3::new(2.5, 0.0, 0.2), [2.5, 0.0], &opts).is_none());
+        let off = height_field_foot(&env, Vector3::new(2.5, 0.0, 0.2), [2.5, 0.0], None, &opts);
+        assert!(off.is_none());
         let rock =
             EnvironmentSurface::Obstacle(crate::obstacle::Superellipsoid::sphere(0.2).unwrap());
-        assert!(height_field_foot(&rock, Vector3::new(0.0, 0.0, 0.5), [0.0, 0.0], &opts).is_none());
+        let c = Vector3::new(0.0, 0.0, 0.5);
+        assert!(height_field_foot(&rock, c, [0.0, 0.0], None, &opts).is_none());
     }
 }

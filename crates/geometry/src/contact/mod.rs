@@ -33,9 +33,10 @@ mod sphere_on_surface;
 mod wheel_contacts;
 
 pub use closest_point::{ProjectionOptions, project, project_settled};
+pub use height_field_foot::FootJet;
 pub use initial_contact::{InitialContactOptions, initial_contact};
 pub use kinematics::{ContactRate, contact_rate, pose_from_coords};
 pub use pair::{ContactCoords, ContactSolution, relative_curvature_min};
 pub use point_foot::{Foot, cold_start, foot_in_closed_form, point_foot};
-pub use sphere_contact::sphere_contact;
+pub use sphere_contact::{SphereContact, sphere_contact, sphere_contact_with};
 pub use wheel_contacts::{ActiveContact, Environment, TrackingMethod, WheelContacts};

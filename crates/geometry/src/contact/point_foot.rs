@@ -7,7 +7,7 @@
 //! along the outward normal at the foot is then `(c − foot)·n` (negative inside).
 
 use super::closest_point::ProjectionOptions;
-use super::height_field_foot::height_field_foot;
+use super::height_field_foot::{FootJet, height_field_foot};
 use crate::LocalGeometry;
 use crate::shapes::EnvironmentSurface;
 use crate::terrain::InclinedPlane;
@@ -52,7 +52,7 @@ pub fn point_foot(
         EnvironmentSurface::InclinedPlane(p) => Some(plane(inclined_gradient(p))),
         _ => {
             let start = warm_uv.unwrap_or_else(|| cold_start(env, c));
-            let (g, _) = foot_by_newton(env, c, start, opts)?;
+            let (g, _, _) = foot_by_newton(env, c, start, None, opts)?;
             Some(Foot {
                 uv: g.uv,
                 point: g.p,
@@ -106,15 +106,21 @@ pub(super) fn plane_foot(
 /// Returns the local geometry at the foot, and whether it is settled: Newton started from the
 /// foot's own parameters would return this same geometry, bit for bit (so a caller whose next
 /// warm start is the foot may keep the answer).
+/// On a height field `known` is a jet Newton may read instead of evaluating it (where the
+/// parameters have its bits), and the jet at the answer comes back with it.
 pub(super) fn foot_by_newton(
     env: &EnvironmentSurface,
     c: Vector3<f64>,
     uv1: [f64; 2],
+    known: Option<&FootJet>,
     opts: &ProjectionOptions,
-) -> Option<(LocalGeometry, bool)> {
+) -> Option<(LocalGeometry, bool, Option<FootJet>)> {
     match env {
-        EnvironmentSurface::Obstacle(_) => frame_foot(env, c, uv1, opts),
-        _ => height_field_foot(env, c, uv1, opts),
+        EnvironmentSurface::Obstacle(_) => {
+            frame_foot(env, c, uv1, opts).map(|(g, settled)| (g, settled, None))
+        }
+        _ => height_field_foot(env, c, uv1, known, opts)
+            .map(|(g, settled, jet)| (g, settled, Some(jet))),
     }
 }
 

@@ -10,6 +10,7 @@
 //! tracked pair may switch between them.
 
 use super::closest_point::ProjectionOptions;
+use super::height_field_foot::FootJet;
 use super::pair::ContactSolution;
 use super::point_foot::{foot_by_newton, inclined_gradient, plane_foot};
 use super::sphere_on_plane::sphere_on_plane;
@@ -38,22 +39,41 @@ pub fn sphere_contact(
     warm_uv1: Option<[f64; 2]>,
     opts: &ProjectionOptions,
 ) -> Option<Result<(ContactSolution, bool), GeometryError>> {
+    sphere_contact_with(env, wheel, x_12, warm_uv1, None, opts)
+        .map(|r| r.map(|(s, settled, _)| (s, settled)))
+}
+
+/// A sphere's closest pair, whether it is settled, and the terrain's jet at its parameters.
+pub type SphereContact = (ContactSolution, bool, Option<FootJet>);
+
+/// [`sphere_contact`], reading the terrain's jet `known` instead of evaluating it where the
+/// foot's Newton meets its parameters, and giving back the jet at the answer's (`None` on
+/// planes and obstacles): a caller whose next warm start is the answer keeps it for the next
+/// solve, which then starts without evaluating the terrain. The same numbers, bit for bit.
+pub fn sphere_contact_with(
+    env: &EnvironmentSurface,
+    wheel: &WheelSurface,
+    x_12: &Pose,
+    warm_uv1: Option<[f64; 2]>,
+    known: Option<&FootJet>,
+    opts: &ProjectionOptions,
+) -> Option<Result<SphereContact, GeometryError>> {
     let WheelSurface::Sphere(sphere) = wheel else {
         return None;
     };
     let c = x_12.translation;
-    let (uv1, normal, foot, settled) = match env {
+    let (uv1, normal, foot, settled, jet) = match env {
         EnvironmentSurface::Plane(p) => {
             let (uv, n) = plane_foot(c, (p.height_m, 0.0, 0.0));
-            (uv, n, None, true)
+            (uv, n, None, true, None)
         }
         EnvironmentSurface::InclinedPlane(p) => {
             let (uv, n) = plane_foot(c, inclined_gradient(p));
-            (uv, n, None, true)
+            (uv, n, None, true, None)
         }
         _ => {
-            let (g, settled) = foot_by_newton(env, c, warm_uv1?, opts)?;
-            (g.uv, g.normal(), Some(g), settled)
+            let (g, settled, jet) = foot_by_newton(env, c, warm_uv1?, known, opts)?;
+            (g.uv, g.normal(), Some(g), settled, jet)
         }
     };
     // The sphere point facing the environment, in the sphere's frame: r (cos θ cos φ,
@@ -77,7 +97,7 @@ pub fn sphere_contact(
     // As the projection does: a pair whose relative curvature is not positive (a pit tighter
     // than the wheel) is not a locally unique closest pair; the general search decides.
     match sol {
-        Ok(s) if s.relative_curvature_min > 0.0 => Some(Ok((s, settled))),
+        Ok(s) if s.relative_curvature_min > 0.0 => Some(Ok((s, settled, jet))),
         Ok(_) => None,
         Err(e) => Some(Err(e)),
     }
