@@ -19,6 +19,7 @@
 //! rounding only). The local geometry is then evaluated once, at the answer, from its jet.
 
 use super::closest_point::ProjectionOptions;
+use super::point_foot::{same_bits, step_scale};
 use crate::LocalGeometry;
 use crate::jet::HeightJet;
 use crate::shapes::EnvironmentSurface;
@@ -112,16 +113,8 @@ fn height_step(
     if !len.is_finite() {
         return None;
     }
-    let scale = if len > opts.max_step_m {
-        opts.max_step_m / len
-    } else {
-        1.0
-    };
+    let scale = step_scale(len, opts);
     Some(([at[0] + s[0] * scale, at[1] + s[1] * scale], len))
-}
-
-fn same_bits(a: [f64; 2], b: [f64; 2]) -> bool {
-    a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()
 }
 
 #[cfg(test)]

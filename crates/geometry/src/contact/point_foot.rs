@@ -181,12 +181,7 @@ fn foot_step(
     if !len.is_finite() {
         return None;
     }
-    let scale = if len > opts.max_step_m {
-        opts.max_step_m / len
-    } else {
-        1.0
-    };
-    let ds = g.to_uv(step * scale);
+    let ds = g.to_uv(step * step_scale(len, opts));
     Some(([uv[0] + ds[0], uv[1] + ds[1]], len))
 }
 
@@ -203,7 +198,16 @@ fn settled(
             .is_some_and(|(next, len)| len < opts.step_tolerance_m && same_bits(next, g.uv))
 }
 
-fn same_bits(a: [f64; 2], b: [f64; 2]) -> bool {
+/// The factor that limits a Newton step of physical length `len` to `max_step_m`.
+pub(super) fn step_scale(len: f64, opts: &ProjectionOptions) -> f64 {
+    if len > opts.max_step_m {
+        opts.max_step_m / len
+    } else {
+        1.0
+    }
+}
+
+pub(super) fn same_bits(a: [f64; 2], b: [f64; 2]) -> bool {
     a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()
 }
 
