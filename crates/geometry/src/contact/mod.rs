@@ -12,26 +12,31 @@
 //!   then Newton).
 //! - [`project`]: closest-point projection by Newton, warm-started (tracking method b).
 //! - [`sphere_contact`]: the same pair for a sphere wheel, by projecting its centre (closed
-//!   form on planes; on a horizontal plane the whole record too, `sphere_on_plane`).
+//!   form on planes; on a horizontal plane the whole record too, `sphere_on_plane`; elsewhere the
+//!   sphere's half of the record, `sphere_on_surface`).
 //! - [`point_foot`]: the foot of the perpendicular from a point (a sphere's centre), shared by
-//!   sphere wheels and the contact spheres of other bodies.
+//!   sphere wheels and the contact spheres of other bodies (on a terrain by Newton on its
+//!   height jet alone, `height_field_foot`).
 //! - [`contact_rate`]: Montana's contact equations generalised to separated surfaces
 //!   (Visser, Stramigioli & Heemskerk 2002), tracking method a.
 //! - [`WheelContacts`]: one wheel against a terrain and any number of obstacles (seed B.3).
 
 mod closest_point;
+mod height_field_foot;
 mod initial_contact;
 mod kinematics;
 mod pair;
 mod point_foot;
 mod sphere_contact;
 mod sphere_on_plane;
+mod sphere_on_surface;
 mod wheel_contacts;
 
 pub use closest_point::{ProjectionOptions, project, project_settled};
+pub use height_field_foot::FootJet;
 pub use initial_contact::{InitialContactOptions, initial_contact};
 pub use kinematics::{ContactRate, contact_rate, pose_from_coords};
 pub use pair::{ContactCoords, ContactSolution, relative_curvature_min};
 pub use point_foot::{Foot, cold_start, foot_in_closed_form, point_foot};
-pub use sphere_contact::sphere_contact;
+pub use sphere_contact::{SphereContact, sphere_contact, sphere_contact_with};
 pub use wheel_contacts::{ActiveContact, Environment, TrackingMethod, WheelContacts};

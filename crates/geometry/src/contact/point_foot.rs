@@ -7,6 +7,7 @@
 //! along the outward normal at the foot is then `(c − foot)·n` (negative inside).
 
 use super::closest_point::ProjectionOptions;
+use super::height_field_foot::{FootJet, height_field_foot};
 use crate::LocalGeometry;
 use crate::shapes::EnvironmentSurface;
 use crate::terrain::InclinedPlane;
@@ -51,7 +52,7 @@ pub fn point_foot(
         EnvironmentSurface::InclinedPlane(p) => Some(plane(inclined_gradient(p))),
         _ => {
             let start = warm_uv.unwrap_or_else(|| cold_start(env, c));
-            let (g, _) = foot_by_newton(env, c, start, opts)?;
+            let (g, _, _) = foot_by_newton(env, c, start, None, opts)?;
             Some(Foot {
                 uv: g.uv,
                 point: g.p,
@@ -100,14 +101,35 @@ pub(super) fn plane_foot(
     ([foot.x, foot.y], n)
 }
 
+/// The foot from `c` by Newton from `uv1`: on a height field in its own parameters from the
+/// height jet alone ([`height_field_foot`]), on an obstacle on the Gauss frame ([`frame_foot`]).
+/// Returns the local geometry at the foot, and whether it is settled: Newton started from the
+/// foot's own parameters would return this same geometry, bit for bit (so a caller whose next
+/// warm start is the foot may keep the answer).
+/// On a height field `known` is a jet Newton may read instead of evaluating it (where the
+/// parameters have its bits), and the jet at the answer comes back with it.
+pub(super) fn foot_by_newton(
+    env: &EnvironmentSurface,
+    c: Vector3<f64>,
+    uv1: [f64; 2],
+    known: Option<&FootJet>,
+    opts: &ProjectionOptions,
+) -> Option<(LocalGeometry, bool, Option<FootJet>)> {
+    match env {
+        EnvironmentSurface::Obstacle(_) => {
+            frame_foot(env, c, uv1, opts).map(|(g, settled)| (g, settled, None))
+        }
+        _ => height_field_foot(env, c, uv1, known, opts)
+            .map(|(g, settled, jet)| (g, settled, Some(jet))),
+    }
+}
+
 /// Newton on `r = (x₁·D, y₁·D) = 0`, `D = c − g₁`: the first two rows of the projection's
 /// system with the sphere's centre in place of its surface point, so its Jacobian (from the
 /// same AD frame derivatives) is `∂ₖx₁·D − x₁·∂ₖg₁`, `∂ₖy₁·D − y₁·∂ₖg₁`. Steps are limited to
-/// `max_step_m` and convergence is the projection's step tolerance. Returns the local geometry
-/// at the foot, and whether it is settled: Newton started from the foot's own parameters
-/// would return this same geometry, bit for bit (so a caller whose next warm start is the foot
-/// may keep the answer).
-pub(super) fn foot_by_newton(
+/// `max_step_m` and convergence is the projection's step tolerance. Returns what
+/// [`foot_by_newton`] returns.
+pub(super) fn frame_foot(
     env: &EnvironmentSurface,
     c: Vector3<f64>,
     uv1: [f64; 2],
@@ -159,12 +181,7 @@ fn foot_step(
     if !len.is_finite() {
         return None;
     }
-    let scale = if len > opts.max_step_m {
-        opts.max_step_m / len
-    } else {
-        1.0
-    };
-    let ds = g.to_uv(step * scale);
+    let ds = g.to_uv(step * step_scale(len, opts));
     Some(([uv[0] + ds[0], uv[1] + ds[1]], len))
 }
 
@@ -181,7 +198,16 @@ fn settled(
             .is_some_and(|(next, len)| len < opts.step_tolerance_m && same_bits(next, g.uv))
 }
 
-fn same_bits(a: [f64; 2], b: [f64; 2]) -> bool {
+/// The factor that limits a Newton step of physical length `len` to `max_step_m`.
+pub(super) fn step_scale(len: f64, opts: &ProjectionOptions) -> f64 {
+    if len > opts.max_step_m {
+        opts.max_step_m / len
+    } else {
+        1.0
+    }
+}
+
+pub(super) fn same_bits(a: [f64; 2], b: [f64; 2]) -> bool {
     a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()
 }
 

@@ -10,11 +10,13 @@
 //! tracked pair may switch between them.
 
 use super::closest_point::ProjectionOptions;
-use super::pair::{ContactSolution, PairGeometry, solution};
+use super::height_field_foot::FootJet;
+use super::pair::ContactSolution;
 use super::point_foot::{foot_by_newton, inclined_gradient, plane_foot};
 use super::sphere_on_plane::sphere_on_plane;
-use crate::GeometryError;
+use super::sphere_on_surface::sphere_on_surface;
 use crate::shapes::{EnvironmentSurface, WheelSurface};
+use crate::{GeometryError, LocalGeometry};
 use roverdyn_spatial::Pose;
 
 /// `|sin latitude|` above which the sphere point is too close to a pole of its latitude-longitude
@@ -37,22 +39,41 @@ pub fn sphere_contact(
     warm_uv1: Option<[f64; 2]>,
     opts: &ProjectionOptions,
 ) -> Option<Result<(ContactSolution, bool), GeometryError>> {
-    let WheelSurface::Sphere(_) = wheel else {
+    sphere_contact_with(env, wheel, x_12, warm_uv1, None, opts)
+        .map(|r| r.map(|(s, settled, _)| (s, settled)))
+}
+
+/// A sphere's closest pair, whether it is settled, and the terrain's jet at its parameters.
+pub type SphereContact = (ContactSolution, bool, Option<FootJet>);
+
+/// [`sphere_contact`], reading the terrain's jet `known` instead of evaluating it where the
+/// foot's Newton meets its parameters, and giving back the jet at the answer's (`None` on
+/// planes and obstacles): a caller whose next warm start is the answer keeps it for the next
+/// solve, which then starts without evaluating the terrain. The same numbers, bit for bit.
+pub fn sphere_contact_with(
+    env: &EnvironmentSurface,
+    wheel: &WheelSurface,
+    x_12: &Pose,
+    warm_uv1: Option<[f64; 2]>,
+    known: Option<&FootJet>,
+    opts: &ProjectionOptions,
+) -> Option<Result<SphereContact, GeometryError>> {
+    let WheelSurface::Sphere(sphere) = wheel else {
         return None;
     };
     let c = x_12.translation;
-    let (uv1, normal, foot, settled) = match env {
+    let (uv1, normal, foot, settled, jet) = match env {
         EnvironmentSurface::Plane(p) => {
             let (uv, n) = plane_foot(c, (p.height_m, 0.0, 0.0));
-            (uv, n, None, true)
+            (uv, n, None, true, None)
         }
         EnvironmentSurface::InclinedPlane(p) => {
             let (uv, n) = plane_foot(c, inclined_gradient(p));
-            (uv, n, None, true)
+            (uv, n, None, true, None)
         }
         _ => {
-            let (g, settled) = foot_by_newton(env, c, warm_uv1?, opts)?;
-            (g.uv, g.normal(), Some(g), settled)
+            let (g, settled, jet) = foot_by_newton(env, c, warm_uv1?, known, opts)?;
+            (g.uv, g.normal(), Some(g), settled, jet)
         }
     };
     // The sphere point facing the environment, in the sphere's frame: r (cos θ cos φ,
@@ -62,23 +83,21 @@ pub fn sphere_contact(
         return None;
     }
     let (theta, phi) = (d.z.asin(), d.y.atan2(d.x));
-    let sol = match (env, wheel) {
+    let sol = match env {
         // The common case in closed form, the same numbers without the AD geometries.
-        (EnvironmentSurface::Plane(p), WheelSurface::Sphere(s)) => {
-            sphere_on_plane(p, s, x_12, uv1, [theta, phi])
-        }
+        EnvironmentSurface::Plane(p) => sphere_on_plane(p, sphere, x_12, uv1, [theta, phi]),
         // The foot's geometry is the environment's at uv1, unless a periodic parameter wraps
-        // differently when evaluated again.
+        // differently when evaluated again; the sphere's half in closed form.
         _ => match foot.filter(|g| g.outward_again(env)) {
-            Some(g) => PairGeometry::with_g1(g, wheel, x_12, [theta, phi]),
-            None => PairGeometry::eval(env, wheel, x_12, uv1, [theta, phi]),
-        }
-        .map(|pg| solution(&pg, 0)),
+            Some(g) => sphere_on_surface(&g, sphere, x_12, [theta, phi]),
+            None => LocalGeometry::outward(env, uv1[0], uv1[1])
+                .and_then(|g| sphere_on_surface(&g, sphere, x_12, [theta, phi])),
+        },
     };
     // As the projection does: a pair whose relative curvature is not positive (a pit tighter
     // than the wheel) is not a locally unique closest pair; the general search decides.
     match sol {
-        Ok(s) if s.relative_curvature_min > 0.0 => Some(Ok((s, settled))),
+        Ok(s) if s.relative_curvature_min > 0.0 => Some(Ok((s, settled, jet))),
         Ok(_) => None,
         Err(e) => Some(Err(e)),
     }
@@ -87,6 +106,7 @@ pub fn sphere_contact(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::pair::{PairGeometry, solution};
     use crate::contact::project;
     use crate::terrain::{InclinedPlane, Plane};
     use crate::wheel::Sphere;
@@ -275,7 +295,8 @@ mod tests {
     #[test]
     fn the_record_is_the_one_built_from_scratch_at_its_parameters() {
         // The foot's geometry is reused for the record: the same bits as evaluating both
-        // surfaces again at the solution's parameters.
+        // surfaces again at the solution's parameters, but for the relative curvature,
+        // κ₁,min + 1/r in closed form (`sphere_on_surface`), the AD pair's to round-off.
         let wheel = WheelSurface::Sphere(Sphere { radius_m: 0.2 });
         let opts = ProjectionOptions::default();
         for env in curved() {
@@ -285,7 +306,13 @@ mod tests {
                     .unwrap()
                     .unwrap();
                 let pg = PairGeometry::eval(&env, &wheel, &x, a.coords.uv1, a.coords.uv2);
-                assert_eq!(solution(&pg.unwrap(), 0), a, "{env:?}");
+                let b = solution(&pg.unwrap(), 0);
+                assert!((a.relative_curvature_min - b.relative_curvature_min).abs() < 1e-12 / 0.2);
+                let exact = ContactSolution {
+                    relative_curvature_min: b.relative_curvature_min,
+                    ..a
+                };
+                assert_eq!(exact, b, "{env:?}");
             }
         }
     }
