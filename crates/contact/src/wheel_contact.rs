@@ -656,7 +656,13 @@ impl WheelContact {
                 let (s, warm, jet) = self
                     .closest_pair(p, &x_es, states.discrete, known)
                     .map_err(geo)?;
-                (s.coords, *s.frame1.rotation.matrix(), warm, s.point2_own, jet)
+                (
+                    s.coords,
+                    *s.frame1.rotation.matrix(),
+                    warm,
+                    s.point2_own,
+                    jet,
+                )
             }
         };
         // A closed form (a sphere on a plane) has the wheel's point already, as the wheel
