@@ -28,10 +28,7 @@ pub(crate) fn sphere_on_surface(
     theta_phi: [f64; 2],
 ) -> Result<ContactSolution, GeometryError> {
     let PlacedSphere {
-        uv2,
-        frame2,
-        p2,
-        p2_own,
+        uv2, frame2, p2, ..
     } = placed_sphere(sphere, x_12, theta_phi)?;
     let d = (p2 - g1.p).dot(&g1.normal());
     let x2 = frame2.column(0).into_owned();
@@ -47,7 +44,7 @@ pub(crate) fn sphere_on_surface(
         frame2: Pose::new(Rotation3::from_matrix_unchecked(frame2), p2),
         relative_curvature_min: g1.principal_curvatures()[0] + 1.0 / sphere.radius_m,
         iterations: 0,
-        point2_own: Some(p2_own.into()),
+        point2_own: None,
     })
 }
 
