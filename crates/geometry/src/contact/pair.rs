@@ -120,6 +120,26 @@ pub(crate) fn solution(pg: &PairGeometry, iterations: usize) -> ContactSolution 
     }
 }
 
+/// Every number of a record's coordinates and frames, as bits: what the closed forms are
+/// compared by against the general record.
+#[cfg(test)]
+pub(crate) fn solution_bits(s: &ContactSolution) -> Vec<u64> {
+    let c = &s.coords;
+    let mut v = vec![
+        c.uv1[0],
+        c.uv1[1],
+        c.uv2[0],
+        c.uv2[1],
+        c.psi_rad,
+        c.distance_m,
+    ];
+    for f in [&s.frame1, &s.frame2] {
+        v.extend(f.rotation.matrix().iter());
+        v.extend(f.translation.iter());
+    }
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -51,27 +51,11 @@ pub(crate) fn sphere_on_surface(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::pair::solution_bits as bits;
     use crate::contact::pair::{PairGeometry, solution};
     use crate::shapes::{EnvironmentSurface, WheelSurface};
     use crate::terrain::{GaussianHill, GaussianHills, Sinusoid};
     use nalgebra::{UnitQuaternion, Vector3};
-
-    fn bits(s: &ContactSolution) -> Vec<u64> {
-        let c = &s.coords;
-        let mut v = vec![
-            c.uv1[0],
-            c.uv1[1],
-            c.uv2[0],
-            c.uv2[1],
-            c.psi_rad,
-            c.distance_m,
-        ];
-        for f in [&s.frame1, &s.frame2] {
-            v.extend(f.rotation.matrix().iter());
-            v.extend(f.translation.iter());
-        }
-        v.iter().map(|x| x.to_bits()).collect()
-    }
 
     #[test]
     fn equals_the_general_record_bit_for_bit() {
